@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.22)
+project(graspflow VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRASPFLOW_BUILD_TESTS "Build the tests" ON)
+option(GRASPFLOW_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(GRASPFLOW_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+set(GRASPFLOW_SANITIZE "" CACHE STRING "Sanitizers: '', 'address,undefined' or 'thread'")
+
+include(GNUInstallDirs)
+include(cmake/GraspflowWarnings.cmake)
+
+if(GRASPFLOW_SANITIZE)
+  add_compile_options(-fsanitize=${GRASPFLOW_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${GRASPFLOW_SANITIZE})
+  if(GRASPFLOW_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+
+# One layout for the build tree and the install tree: bin/, lib/, lib/graspflow/plugins/.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(GRASPFLOW_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/graspflow/plugins)
+set(GRASPFLOW_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_FULL_LIBDIR}/graspflow/plugins)
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+find_package(Threads REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# ---------------------------------------------------------------- the SDK (headers only)
+add_library(graspflow_sdk INTERFACE)
+add_library(graspflow::sdk ALIAS graspflow_sdk)
+target_include_directories(graspflow_sdk INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(graspflow_sdk INTERFACE cxx_std_17)
+target_link_libraries(graspflow_sdk INTERFACE opencv_core Eigen3::Eigen Boost::headers ${CMAKE_DL_LIBS})
+set_target_properties(graspflow_sdk PROPERTIES EXPORT_NAME sdk)
+
+include(cmake/GraspflowPlugin.cmake)
+
+add_subdirectory(core)
+add_subdirectory(plugins)
+
+if(GRASPFLOW_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(GRASPFLOW_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tests/bench)
+endif()
+
+# ---------------------------------------------------------------- install + CMake package
+install(DIRECTORY include/graspflow DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS graspflow_sdk EXPORT graspflowTargets)
+install(EXPORT graspflowTargets NAMESPACE graspflow:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspflow)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/graspflowConfig.cmake.in ${PROJECT_BINARY_DIR}/graspflowConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspflow)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/graspflowConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/graspflowConfig.cmake ${PROJECT_BINARY_DIR}/graspflowConfigVersion.cmake
+  cmake/GraspflowPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspflow)

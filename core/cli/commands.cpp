@@ -1,0 +1,214 @@
+#include "commands.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "graspflow/runtime.hpp"
+
+namespace graspflow::cli {
+
+namespace {
+
+std::atomic<int> g_interrupt{0};
+extern "C" void on_sigint(int) { g_interrupt.fetch_add(1); }
+
+// Loads the plugins; a library that fails to load is an error, not something to run without.
+bool load_plugins(const Common& common, PluginRegistry& registry) {
+  for (const auto& dir : common.plugin_paths) {
+    if (access(dir.c_str(), R_OK) != 0) {
+      std::cerr << "graspflow: error: --plugin-path '" << dir << "' is not a readable directory\n";
+      return false;
+    }
+  }
+  std::vector<std::string> errors;
+  registry.load_directories(plugin_search_path(common.plugin_paths), errors);
+  for (const auto& e : errors) std::cerr << "graspflow: error: " << e << "\n";
+  return errors.empty();
+}
+
+// Prints diagnostics; true when the graph loaded.
+bool load(const std::string& path, const PluginRegistry& registry, const std::vector<std::string>& overrides,
+          LoadedGraph& out) {
+  LoadOptions opt;
+  opt.overrides = overrides;
+  out = load_graph_file(path, registry, opt);
+  for (const auto& d : out.diagnostics) std::cerr << d.str() << "\n";
+  return out.ok();
+}
+
+std::string param_type_name(ParamType t) { return to_string(t); }
+
+}  // namespace
+
+int cmd_run(const Common& common, const RunArgs& args) {
+  PluginRegistry registry;
+  if (!load_plugins(common, registry)) return kFailed;
+  LoadedGraph g;
+  if (!load(args.graph, registry, args.overrides, g)) return kInvalid;
+
+  RunOptions opt;
+  opt.threads = args.threads;
+  opt.frames = args.frames;
+  opt.max_in_flight = args.max_in_flight;
+  opt.interrupt = &g_interrupt;
+  const bool tty = isatty(STDOUT_FILENO) && !args.quiet;
+  bool progress_shown = false;
+  if (tty)
+    opt.on_progress = [&](std::int64_t frames, double wall_s) {
+      if (wall_s < 1.0) return;
+      std::printf("\r%s: %lld frames, %.1f fps, %.0f s  ", g.model->name.c_str(), static_cast<long long>(frames),
+                  frames / wall_s, wall_s);
+      std::fflush(stdout);
+      progress_shown = true;
+    };
+  g_interrupt = 0;
+  std::signal(SIGINT, on_sigint);
+  std::signal(SIGTERM, on_sigint);
+  RunResult r = run_graph(*g.model, opt);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (progress_shown) std::printf("\n");
+
+  if (args.stats) std::cout << r.report.to_table() << std::flush;
+  if (!args.report.empty()) {
+    std::ofstream out(args.report);
+    out << r.report.to_json() << "\n";
+    if (!out) {
+      std::cerr << "graspflow: error: cannot write report '" << args.report << "'\n";
+      return kFailed;
+    }
+  }
+  if (!r.ok) {
+    std::cerr << "graspflow: error: " << r.error << "\n";
+    return kFailed;
+  }
+  if (!args.stats)
+    std::cout << r.report.graph << ": " << r.report.frames << " frames in " << r.report.wall_s << " s\n";
+  if (r.interrupted) {
+    std::cerr << "graspflow: interrupted; stopped cleanly after " << r.report.frames << " frames\n";
+    return kInterrupted;
+  }
+  return kOk;
+}
+
+int cmd_validate(const Common& common, const std::vector<std::string>& graphs, const std::vector<std::string>& overrides) {
+  PluginRegistry registry;
+  if (!load_plugins(common, registry)) return kFailed;
+  bool all_ok = true;
+  for (const auto& path : graphs) {
+    LoadedGraph g;
+    const bool ok = load(path, registry, overrides, g);
+    all_ok &= ok;
+    if (ok) std::cout << path << ": ok (" << g.model->nodes.size() << " nodes, " << g.model->edges.size() << " edges)\n";
+  }
+  return all_ok ? kOk : kInvalid;
+}
+
+int cmd_plugins(const Common& common, bool json) {
+  PluginRegistry registry;
+  const bool loaded = load_plugins(common, registry);
+  nlohmann::json all = nlohmann::json::array();
+  for (const auto& name : registry.type_names()) {
+    const auto* e = registry.find(name);
+    const Contract& c = e->contract;
+    nlohmann::json j{{"type", name}, {"plugin", e->plugin}, {"library", e->origin}, {"doc", c.doc()},
+                     {"on_error", c.on_error() == OnError::Stop ? "stop" : "skip"}};
+    auto ports = [](const std::vector<PortSpec>& ps) {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& p : ps)
+        a.push_back({{"name", p.name}, {"type", p.type.name()}, {"doc", p.doc}, {"optional", p.optional}});
+      return a;
+    };
+    j["inputs"] = ports(c.inputs());
+    j["outputs"] = ports(c.outputs());
+    j["params"] = nlohmann::json::array();
+    for (const auto& p : c.params()) {
+      nlohmann::json pj{{"name", p.name}, {"type", param_type_name(p.type)}, {"doc", p.doc},
+                        {"required", !p.default_value.has_value()}};
+      if (p.default_value) pj["default"] = format_param(*p.default_value);
+      if (p.min) pj["min"] = *p.min;
+      if (p.max) pj["max"] = *p.max;
+      if (!p.choices.empty()) pj["choices"] = p.choices;
+      j["params"].push_back(pj);
+    }
+    all.push_back(j);
+  }
+  if (json) {
+    std::cout << all.dump(2) << "\n";
+    return loaded ? kOk : kFailed;
+  }
+  for (const auto& j : all) {
+    std::cout << j["type"].get<std::string>() << "  (" << j["plugin"].get<std::string>() << ")  "
+              << j["doc"].get<std::string>() << "\n";
+    for (const char* dir : {"inputs", "outputs"})
+      for (const auto& p : j[dir])
+        std::cout << "    " << (std::string(dir) == "inputs" ? "in  " : "out ") << p["name"].get<std::string>() << ": "
+                  << p["type"].get<std::string>() << (p["optional"].get<bool>() ? " (optional)" : "") << "  "
+                  << p["doc"].get<std::string>() << "\n";
+    for (const auto& p : j["params"])
+      std::cout << "    param " << p["name"].get<std::string>() << ": " << p["type"].get<std::string>() << " = "
+                << (p.contains("default") ? p["default"].get<std::string>() : "<required>") << "  "
+                << p["doc"].get<std::string>() << "\n";
+  }
+  return loaded ? kOk : kFailed;
+}
+
+int cmd_dot(const Common& common, const std::string& graph, const std::string& out) {
+  PluginRegistry registry;
+  if (!load_plugins(common, registry)) return kFailed;
+  LoadedGraph g;
+  if (!load(graph, registry, {}, g)) return kInvalid;
+  if (out.empty()) {
+    std::cout << to_dot(*g.model);
+    return kOk;
+  }
+  std::ofstream f(out);
+  f << to_dot(*g.model);
+  return f ? kOk : kFailed;
+}
+
+int cmd_bench(const Common& common, const RunArgs& args, const std::vector<int>& thread_counts, int repeat) {
+  PluginRegistry registry;
+  if (!load_plugins(common, registry)) return kFailed;
+  LoadedGraph g;
+  if (!load(args.graph, registry, args.overrides, g)) return kInvalid;
+  std::vector<int> counts = thread_counts;
+  if (counts.empty()) {
+    counts.push_back(1);
+    const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (hw > 1) counts.push_back(hw);
+  }
+  std::printf("%-8s %10s %10s %10s %9s\n", "threads", "frames", "median s", "fps", "speedup");
+  double base = 0;
+  for (int t : counts) {
+    std::vector<double> walls;
+    std::int64_t frames = 0;
+    for (int i = 0; i < repeat; ++i) {
+      RunOptions opt;
+      opt.threads = t;
+      opt.frames = args.frames;
+      RunResult r = run_graph(*g.model, opt);
+      if (!r.ok) {
+        std::cerr << "graspflow: error: " << r.error << "\n";
+        return kFailed;
+      }
+      walls.push_back(r.report.wall_s);
+      frames = r.report.frames;
+    }
+    std::sort(walls.begin(), walls.end());
+    const double med = walls[walls.size() / 2];
+    if (base == 0) base = med;
+    std::printf("%-8d %10lld %10.4f %10.1f %8.2fx\n", t, static_cast<long long>(frames), med, frames / med, base / med);
+  }
+  return kOk;
+}
+
+}  // namespace graspflow::cli

@@ -1,0 +1,75 @@
+// graspflow: run, validate, inspect and benchmark graspflow graphs.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace graspflow::cli;
+  CLI::App app{"graspflow: perception graphs for robot grasping.\n"
+               "Exit codes: 0 ok, 1 invalid graph, 2 usage error, 3 run failed, 130 interrupted."};
+  app.require_subcommand(1);
+  Common common;
+  app.add_option("--plugin-path", common.plugin_paths,
+                 "Directory searched for plugins before GRASPFLOW_PLUGIN_PATH and the built-in paths (repeatable)")
+      ->type_name("DIR");
+
+  RunArgs run;
+  auto* run_cmd = app.add_subcommand("run", "Run a graph until its sources end, --frames N, or Ctrl-C");
+  run_cmd->add_option("graph", run.graph, "Graph YAML file")->required();
+  run_cmd->add_option("--set", run.overrides, "Override a parameter: node.param=value (repeatable)")->type_name("N.P=V");
+  run_cmd->add_option("--frames", run.frames, "Stop after N frames per source")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--threads", run.threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  run_cmd->add_option("--max-in-flight", run.max_in_flight, "Frames in the graph at once (default: the graph's)")
+      ->check(CLI::PositiveNumber);
+  run_cmd->add_flag("--stats", run.stats, "Print per-node, per-edge and named-metric statistics");
+  run_cmd->add_option("--report", run.report, "Write the run report as JSON to FILE")->type_name("FILE");
+  run_cmd->add_flag("-q,--quiet", run.quiet, "No progress line");
+
+  std::vector<std::string> graphs, validate_overrides;
+  auto* validate_cmd = app.add_subcommand("validate", "Check graphs without running them (exit 0 valid, 1 invalid)");
+  validate_cmd->add_option("graphs", graphs, "Graph YAML files")->required();
+  validate_cmd->add_option("--set", validate_overrides, "Override a parameter: node.param=value")->type_name("N.P=V");
+
+  bool json = false;
+  auto* plugins_cmd = app.add_subcommand("plugins", "List every node type with its ports and parameters");
+  plugins_cmd->add_flag("--json", json, "Machine-readable output");
+
+  std::string dot_graph, dot_out;
+  auto* dot_cmd = app.add_subcommand("dot", "Print the graph in Graphviz format (render: dot -Tpng)");
+  dot_cmd->add_option("graph", dot_graph, "Graph YAML file")->required();
+  dot_cmd->add_option("-o,--output", dot_out, "Write to FILE instead of stdout")->type_name("FILE");
+
+  RunArgs bench;
+  std::vector<int> bench_threads;
+  int repeat = 3;
+  auto* bench_cmd = app.add_subcommand("bench", "Time a graph at several thread counts; prints fps and speedups");
+  bench_cmd->add_option("graph", bench.graph, "Graph YAML file")->required();
+  bench_cmd->add_option("--frames", bench.frames, "Frames per run (default 200)")->check(CLI::PositiveNumber);
+  bench_cmd->add_option("--threads", bench_threads, "Thread counts to compare (default: 1 and all cores)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  bench_cmd->add_option("--repeat", repeat, "Runs per thread count; the median is reported")->check(CLI::PositiveNumber);
+  bench_cmd->add_option("--set", bench.overrides, "Override a parameter: node.param=value")->type_name("N.P=V");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kOk : kUsage;
+  }
+  try {
+    if (*run_cmd) return cmd_run(common, run);
+    if (*validate_cmd) return cmd_validate(common, graphs, validate_overrides);
+    if (*plugins_cmd) return cmd_plugins(common, json);
+    if (*dot_cmd) return cmd_dot(common, dot_graph, dot_out);
+    if (*bench_cmd) {
+      if (bench.frames < 0) bench.frames = 200;
+      return cmd_bench(common, bench, bench_threads, repeat);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "graspflow: error: " << e.what() << "\n";
+    return kFailed;
+  }
+  return kUsage;
+}

@@ -1,0 +1,126 @@
+#include "frames_parse.hpp"
+
+#include <boost/filesystem.hpp>
+#include <cmath>
+#include <opencv2/core.hpp>
+
+#include "param_parse.hpp"
+
+namespace graspflow::detail {
+
+namespace {
+const std::vector<std::string> kFrameKeys = {"parent", "child", "translation", "rpy", "quaternion", "file", "key"};
+
+bool numbers(const SourceFile& f, const YAML::Node& n, std::size_t count, const std::string& what,
+             std::vector<double>& out, DiagnosticSink& sink) {
+  ParamSpec spec{what, ParamType::DoubleList, {}, "", {}, {}, {}};
+  ParamValue v;
+  std::string err;
+  if (!parse_param(spec, n, v, err) || std::get<std::vector<double>>(v).size() != count) {
+    sink.error(loc_of(f, n), "frame " + what + " must be a list of " + std::to_string(count) + " numbers");
+    return false;
+  }
+  out = std::get<std::vector<double>>(v);
+  return true;
+}
+
+bool from_file(const SourceFile& f, const YAML::Node& entry, Eigen::Isometry3d& T, DiagnosticSink& sink) {
+  const YAML::Node file = entry["file"];
+  const std::string key = entry["key"] && entry["key"].IsScalar() ? entry["key"].Scalar() : "T";
+  boost::filesystem::path p(file.Scalar());
+  if (p.is_relative()) p = boost::filesystem::path(f.dir) / p;
+  if (!boost::filesystem::is_regular_file(p)) {
+    sink.error(loc_of(f, file), "frame file '" + file.Scalar() + "' not found");
+    return false;
+  }
+  try {
+    cv::FileStorage fs(p.string(), cv::FileStorage::READ);
+    cv::Mat m;
+    fs[key] >> m;
+    if (m.empty() || m.rows != 4 || m.cols != 4) {
+      sink.error(loc_of(f, file), "frame file '" + file.Scalar() + "' has no 4x4 matrix '" + key + "'");
+      return false;
+    }
+    m.convertTo(m, CV_64F);
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) T.matrix()(r, c) = m.at<double>(r, c);
+    const Eigen::Matrix3d R = T.linear();
+    if ((R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3) {
+      sink.error(loc_of(f, file), "frame file '" + file.Scalar() + "': '" + key + "' is not a rigid transform");
+      return false;
+    }
+  } catch (const cv::Exception& e) {
+    sink.error(loc_of(f, file), "frame file '" + file.Scalar() + "' cannot be read: " + e.msg);
+    return false;
+  }
+  return true;
+}
+}  // namespace
+
+void add_frame(const SourceFile& f, const YAML::Node& entry, FrameTree& tree, DiagnosticSink& sink) {
+  if (!entry.IsMap()) {
+    sink.error(loc_of(f, entry), "frame entry must be a map {parent, child, translation, rpy|quaternion}");
+    return;
+  }
+  bool ok = true;
+  for (auto it = entry.begin(); it != entry.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    if (std::find(kFrameKeys.begin(), kFrameKeys.end(), k) == kFrameKeys.end()) {
+      sink.error(loc_of(f, it->first), "frame: unknown key '" + k + "'" + did_you_mean(k, kFrameKeys) + "; allowed: " +
+                                           join(kFrameKeys));
+      ok = false;
+    }
+  }
+  const YAML::Node parent = entry["parent"], child = entry["child"];
+  if (!parent || !child || !parent.IsScalar() || !child.IsScalar()) {
+    sink.error(loc_of(f, entry), "frame entry needs 'parent' and 'child' frame names");
+    return;
+  }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (entry["file"]) {
+    if (entry["translation"] || entry["rpy"] || entry["quaternion"]) {
+      sink.error(loc_of(f, entry["file"]), "frame: give either 'file' or translation/rotation, not both");
+      return;
+    }
+    if (!from_file(f, entry, T, sink)) return;
+  } else {
+    std::vector<double> v;
+    if (entry["translation"]) {
+      if (numbers(f, entry["translation"], 3, "translation", v, sink)) T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+      else ok = false;
+    }
+    if (entry["rpy"] && entry["quaternion"]) {
+      sink.error(loc_of(f, entry["quaternion"]), "frame: give 'rpy' or 'quaternion', not both");
+      return;
+    }
+    if (entry["rpy"]) {
+      // Fixed-axis roll, pitch, yaw (radians), as in URDF: R = Rz(yaw) * Ry(pitch) * Rx(roll).
+      if (numbers(f, entry["rpy"], 3, "rpy", v, sink))
+        T.linear() = (Eigen::AngleAxisd(v[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(v[1], Eigen::Vector3d::UnitY()) *
+                      Eigen::AngleAxisd(v[0], Eigen::Vector3d::UnitX()))
+                         .toRotationMatrix();
+      else ok = false;
+    }
+    if (entry["quaternion"]) {
+      if (numbers(f, entry["quaternion"], 4, "quaternion", v, sink)) {
+        Eigen::Quaterniond q(v[3], v[0], v[1], v[2]);  // listed x, y, z, w
+        if (q.norm() < 1e-9) {
+          sink.error(loc_of(f, entry["quaternion"]), "frame quaternion has zero length");
+          ok = false;
+        } else {
+          T.linear() = q.normalized().toRotationMatrix();
+        }
+      } else {
+        ok = false;
+      }
+    }
+  }
+  if (!ok) return;
+  try {
+    tree.add(parent.Scalar(), child.Scalar(), T);
+  } catch (const FrameError& e) {
+    sink.error(loc_of(f, child), std::string("frame: ") + e.what());
+  }
+}
+
+}  // namespace graspflow::detail

@@ -1,0 +1,536 @@
+// The scheduler (DESIGN §4).
+//
+// All scheduling decisions happen under one mutex; node code runs outside it on a pool of
+// worker threads (the calling thread is one of them). A node instance runs one invocation at a
+// time, in timestamp order; different nodes, and different frames of a pipeline, run in
+// parallel. Every invocation emits exactly one packet per output edge (the empty packet where
+// the node emitted nothing), so downstream synchronisation always learns that a timestamp passed.
+//
+// Frames in flight are counted with tickets: a source invocation creates one, every queued
+// packet derived from it holds it, and the frame retires when the last holder is gone.
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+#include "histogram.hpp"
+#include "scheduler_context.hpp"
+
+namespace graspflow {
+using namespace detail;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::string edge_key(const GraphModel& g, const EdgeModel& e) {
+  return g.nodes[e.from].name + "." + g.nodes[e.from].contract().outputs()[e.from_port].name + " -> " +
+         g.nodes[e.to].name + "." + g.nodes[e.to].contract().inputs()[e.to_port].name;
+}
+
+class Scheduler {
+ public:
+  Scheduler(const GraphModel& g, const RunOptions& o) : g_(g), opt_(o) {
+    threads_ = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    max_in_flight_ = o.max_in_flight > 0 ? o.max_in_flight : std::max(1, g.max_in_flight);
+    nodes_.resize(g.nodes.size());
+    edges_.resize(g.edges.size());
+    for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+      NodeRt& n = nodes_[i];
+      n.m = &g.nodes[i];
+      n.in_edge.assign(n.m->contract().inputs().size(), -1);
+      n.out_edges.resize(n.m->contract().outputs().size());
+      n.held.resize(n.in_edge.size());
+    }
+    for (std::size_t i = 0; i < g.edges.size(); ++i) {
+      const EdgeModel& e = g.edges[i];
+      edges_[i].m = &e;
+      edges_[i].key = edge_key(g, e);
+      nodes_[e.to].in_edge[e.to_port] = static_cast<int>(i);
+      nodes_[e.from].out_edges[e.from_port].push_back(static_cast<int>(i));
+    }
+    for (NodeRt& n : nodes_) {
+      for (std::size_t p = 0; p < n.in_edge.size(); ++p) {
+        if (n.in_edge[p] < 0) continue;
+        (edges_[n.in_edge[p]].m->back_edge ? n.back_inputs : n.fwd_inputs).push_back(static_cast<int>(p));
+      }
+      n.source = n.fwd_inputs.empty();
+      n.sink = std::all_of(n.out_edges.begin(), n.out_edges.end(), [](const auto& v) { return v.empty(); });
+      n.primary = n.m->primary_input;
+      if (std::find(n.fwd_inputs.begin(), n.fwd_inputs.end(), n.primary) == n.fwd_inputs.end())
+        n.primary = n.fwd_inputs.empty() ? -1 : n.fwd_inputs.front();
+    }
+    order_.assign(g.topo_order.rbegin(), g.topo_order.rend());  // downstream first: drain before producing
+  }
+
+  RunResult run() {
+    RunResult result;
+    const auto t0 = Clock::now();
+    if (start_all(result)) {
+      std::vector<std::thread> pool;
+      for (int i = 1; i < threads_; ++i) pool.emplace_back([this] { work(false); });
+      work(true);
+      for (auto& t : pool) t.join();
+    }
+    stop_all(result);
+    result.report = report(ms_since(t0) / 1e3);
+    result.interrupted = interrupted_;
+    if (!failed_.empty()) result.error = failed_;
+    result.ok = failed_.empty();
+    return result;
+  }
+
+ private:
+  // ------------------------------------------------------------ lifecycle
+  bool start_all(RunResult&) {
+    for (int idx : g_.topo_order) {
+      NodeRt& n = nodes_[idx];
+      try {
+        n.instance = n.m->entry->type->create();
+        if (!n.instance) throw std::runtime_error("the node factory returned nothing");
+        if (opt_.on_create) opt_.on_create(*n.m, *n.instance);
+        TaskContext ctx(g_, n, nullptr, stopping_);
+        n.instance->start(ctx);
+        n.started = true;
+      } catch (const std::exception& e) {
+        failed_ = describe(n) + " failed to start: " + e.what();
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void stop_all(RunResult&) {
+    for (int idx : g_.topo_order) {  // sources first: stop producing before consumers go
+      NodeRt& n = nodes_[idx];
+      if (!n.started) continue;
+      try {
+        TaskContext ctx(g_, n, nullptr, stopping_);
+        n.instance->stop(ctx);
+      } catch (const std::exception& e) {
+        const std::string msg = describe(n) + " failed to stop: " + e.what();
+        spdlog::error("{}", msg);
+        failed_ += failed_.empty() ? msg : "; " + msg;
+      }
+    }
+    for (NodeRt& n : nodes_) n.instance.reset();  // before the libraries can go
+  }
+
+  std::string describe(const NodeRt& n) const {
+    return "graph '" + g_.name + "': node '" + n.m->name + "' (type '" + n.m->type + "')";
+  }
+
+  // ------------------------------------------------------------ the worker loop
+  void work(bool caller) {
+    std::unique_lock<std::mutex> lk(mu_);
+    auto last_progress = Clock::now();
+    while (true) {
+      poll_interrupt();
+      Task task;
+      if (!aborting_ && pick(task)) {
+        ++running_;
+        if (idle_ > 0) cv_.notify_one();
+        lk.unlock();
+        execute(task);
+        lk.lock();
+        complete(task);
+        --running_;
+        continue;
+      }
+      if (running_ == 0 && (aborting_ || all_finished())) {
+        cv_.notify_all();
+        return;
+      }
+      if (running_ == 0) {  // nothing runs, nothing can: a scheduler bug, never a hang
+        failed_ = "graph '" + g_.name + "': scheduler stalled with work left (" + queue_state() + ")";
+        aborting_ = true;
+        continue;
+      }
+      ++idle_;
+      if (caller) {
+        cv_.wait_for(lk, std::chrono::milliseconds(50));
+        if (opt_.on_progress && Clock::now() - last_progress > std::chrono::milliseconds(250)) {
+          last_progress = Clock::now();
+          opt_.on_progress(frames_, std::chrono::duration<double>(Clock::now() - started_at_).count());
+        }
+      } else {
+        cv_.wait(lk);
+      }
+      --idle_;
+    }
+  }
+
+  void poll_interrupt() {
+    if (!opt_.interrupt) return;
+    const int v = opt_.interrupt->load();
+    if (v >= 1 && !interrupted_) {
+      interrupted_ = true;
+      for (NodeRt& n : nodes_)
+        if (n.source && !n.finished && !n.running) finish(n);
+    }
+    if (v >= 2) aborting_ = true;
+    if (interrupted_ || aborting_) stopping_ = true;
+  }
+
+  bool all_finished() const {
+    return std::all_of(nodes_.begin(), nodes_.end(), [](const NodeRt& n) { return n.finished; });
+  }
+
+  std::string queue_state() const {
+    std::string s;
+    for (const EdgeRt& e : edges_)
+      if (!e.q.empty()) s += (s.empty() ? "" : ", ") + e.key + ": " + std::to_string(e.q.size()) + " queued";
+    return s.empty() ? "no packets queued" : s;
+  }
+
+  bool pick(Task& task) {
+    for (int idx : order_)
+      if (try_take(nodes_[idx], task)) return true;
+    return false;
+  }
+
+  // ------------------------------------------------------------ readiness
+  bool outputs_have_room(const NodeRt& n) const {
+    for (const auto& port : n.out_edges)
+      for (int ei : port) {
+        const EdgeRt& e = edges_[ei];
+        if (e.m->policy == QueuePolicy::Block && !e.m->back_edge && !nodes_[e.m->to].finished &&
+            e.q.size() >= e.m->capacity)
+          return false;
+      }
+    return true;
+  }
+
+  // A node fed by back edges waits until the previous frame's values are there: the producer has
+  // processed that timestamp, finished, or the frame retired without reaching it.
+  bool back_edges_ready(const NodeRt& n) const {
+    if (n.back_inputs.empty() || !n.fired_before) return true;
+    for (int p : n.back_inputs) {
+      const EdgeRt& e = edges_[n.in_edge[p]];
+      if (e.closed || (!e.q.empty() && e.q.back().packet.timestamp() >= n.last_ts)) continue;
+      const bool retired = std::all_of(n.last_tickets.begin(), n.last_tickets.end(),
+                                       [](const std::weak_ptr<Ticket>& t) { return t.expired(); });
+      if (!retired) return false;
+    }
+    return true;
+  }
+
+  void drop_front(EdgeRt& e) {
+    e.q.pop_front();
+    ++e.stats.dropped;
+  }
+
+  bool try_take(NodeRt& n, Task& task) {
+    if (n.running || n.finished) return false;
+    if (n.source) {
+      if (frame_limit_reached(n)) {
+        finish(n);
+        return false;
+      }
+      if (n.in_flight->load() >= max_in_flight_ || !outputs_have_room(n) || !back_edges_ready(n)) return false;
+      task = Task{};
+      task.node = &n;
+      task.ts = n.invocations;
+      task.tickets.push_back(std::make_shared<Ticket>(n.in_flight));
+      task.outputs.assign(n.out_edges.size(), Packet());
+      take_back_inputs(n, task);
+      n.running = true;
+      return true;
+    }
+    if (!outputs_have_room(n) || !back_edges_ready(n)) return false;
+    bool ready = false;
+    switch (n.m->sync) {
+      case SyncPolicy::Exact: ready = take_exact(n, task); break;
+      case SyncPolicy::Nearest: ready = take_nearest(n, task); break;
+      case SyncPolicy::Latest: ready = take_latest(n, task); break;
+    }
+    if (!ready) {
+      const bool inputs_closed = std::all_of(n.fwd_inputs.begin(), n.fwd_inputs.end(),
+                                             [&](int p) { return edges_[n.in_edge[p]].closed; });
+      if (inputs_closed && !can_fire_later(n)) finish(n);
+      return false;
+    }
+    task.node = &n;
+    take_back_inputs(n, task);
+    const auto& ins = n.m->contract().inputs();
+    for (int p : n.fwd_inputs)
+      if (!ins[p].optional && task.inputs[p].empty()) task.skip = true;
+    n.running = true;
+    return true;
+  }
+
+  // With all producers closed, is there still a set to fire on?
+  bool can_fire_later(const NodeRt& n) const {
+    if (n.m->sync == SyncPolicy::Exact)
+      return std::all_of(n.fwd_inputs.begin(), n.fwd_inputs.end(), [&](int p) { return !edges_[n.in_edge[p]].q.empty(); });
+    return n.primary >= 0 && !edges_[n.in_edge[n.primary]].q.empty();
+  }
+
+  bool take_exact(NodeRt& n, Task& task) {
+    while (true) {
+      Timestamp tmax = std::numeric_limits<Timestamp>::min();
+      for (int p : n.fwd_inputs) {
+        const EdgeRt& e = edges_[n.in_edge[p]];
+        if (e.q.empty()) return false;
+        tmax = std::max(tmax, e.q.front().packet.timestamp());
+      }
+      bool dropped = false;
+      for (int p : n.fwd_inputs) {
+        EdgeRt& e = edges_[n.in_edge[p]];
+        while (!e.q.empty() && e.q.front().packet.timestamp() < tmax) {
+          drop_front(e);  // no partner can come: streams are ordered
+          dropped = true;
+        }
+      }
+      if (dropped) continue;
+      task = Task{};
+      task.ts = tmax;
+      task.inputs.resize(n.in_edge.size());
+      for (int p : n.fwd_inputs) pop_into(edges_[n.in_edge[p]], task, p);
+      return true;
+    }
+  }
+
+  bool take_nearest(NodeRt& n, Task& task) {
+    EdgeRt& pe = edges_[n.in_edge[n.primary]];
+    while (!pe.q.empty()) {
+      const Timestamp t = pe.q.front().packet.timestamp();
+      std::vector<std::pair<int, int>> choice;  // (port, index in its queue), -1: no value
+      for (int p : n.fwd_inputs) {
+        if (p == n.primary) continue;
+        EdgeRt& e = edges_[n.in_edge[p]];
+        while (e.q.size() >= 2 && e.q[1].packet.timestamp() <= t) drop_front(e);
+        if (e.q.empty()) {
+          if (!e.closed) return false;
+          choice.push_back({p, -1});
+          continue;
+        }
+        if (e.q[0].packet.timestamp() < t && e.q.size() < 2 && !e.closed) return false;  // a closer one may come
+        int best = 0;
+        if (e.q.size() >= 2 && std::llabs(e.q[1].packet.timestamp() - t) < std::llabs(e.q[0].packet.timestamp() - t))
+          best = 1;
+        choice.push_back({p, best});
+      }
+      bool in_tolerance = true;
+      for (auto [p, i] : choice)
+        if (i >= 0 && std::llabs(edges_[n.in_edge[p]].q[i].packet.timestamp() - t) > n.m->tolerance_ns)
+          in_tolerance = false;
+      if (!in_tolerance) {
+        drop_front(pe);  // nothing near enough: this primary packet cannot be used
+        continue;
+      }
+      task = Task{};
+      task.ts = t;
+      task.inputs.resize(n.in_edge.size());
+      pop_into(pe, task, n.primary);
+      for (auto [p, i] : choice) {
+        if (i < 0) continue;
+        EdgeRt& e = edges_[n.in_edge[p]];
+        if (i == 1) e.q.pop_front();  // the older one lost to a nearer one
+        // The chosen packet stays for the next primary packet, but its frame is released now.
+        Entry& chosen = e.q.front();
+        task.inputs[p] = chosen.packet;
+        for (auto& tk : chosen.tickets) task.tickets.push_back(std::move(tk));
+        chosen.tickets.clear();
+      }
+      return true;
+    }
+    return false;
+  }
+
+  bool take_latest(NodeRt& n, Task& task) {
+    EdgeRt& pe = edges_[n.in_edge[n.primary]];
+    if (pe.q.empty()) return false;
+    task = Task{};
+    task.ts = pe.q.front().packet.timestamp();
+    task.inputs.resize(n.in_edge.size());
+    pop_into(pe, task, n.primary);
+    for (int p : n.fwd_inputs) {
+      if (p == n.primary) continue;
+      EdgeRt& e = edges_[n.in_edge[p]];
+      while (!e.q.empty()) {
+        Entry& front = e.q.front();
+        if (!front.packet.empty()) n.held[p] = front.packet;
+        for (auto& tk : front.tickets) task.tickets.push_back(std::move(tk));
+        e.q.pop_front();
+      }
+      task.inputs[p] = n.held[p];
+    }
+    return true;
+  }
+
+  void pop_into(EdgeRt& e, Task& task, int port) {
+    Entry& front = e.q.front();
+    task.inputs[port] = std::move(front.packet);
+    for (auto& tk : front.tickets) task.tickets.push_back(std::move(tk));
+    e.q.pop_front();
+  }
+
+  void take_back_inputs(NodeRt& n, Task& task) {
+    task.inputs.resize(n.in_edge.size());
+    for (int p : n.back_inputs) {
+      EdgeRt& e = edges_[n.in_edge[p]];
+      if (!e.q.empty() && (n.source || e.q.back().packet.timestamp() < task.ts)) task.inputs[p] = e.q.back().packet;
+    }
+  }
+
+  bool frame_limit_reached(const NodeRt& n) const { return opt_.frames >= 0 && n.produced >= opt_.frames; }
+
+  void finish(NodeRt& n) {
+    if (n.finished) return;
+    n.finished = true;
+    for (int ei : n.in_edge) {
+      if (ei < 0) continue;
+      EdgeRt& e = edges_[ei];
+      while (!e.q.empty()) {
+        if (!e.q.front().packet.empty() && !e.m->back_edge) ++e.stats.dropped;
+        e.q.pop_front();
+      }
+    }
+    for (const auto& port : n.out_edges)
+      for (int ei : port) edges_[ei].closed = true;
+  }
+
+  // ------------------------------------------------------------ running one invocation
+  void execute(Task& task) {
+    NodeRt& n = *task.node;
+    TaskContext ctx(g_, n, &task, stopping_);
+    if (task.skip) return;
+    const auto t0 = Clock::now();
+    try {
+      n.instance->process(ctx);
+    } catch (const std::exception& e) {
+      task.error = e.what();
+    } catch (...) {
+      task.error = "unknown exception";
+    }
+    task.latency_ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
+    task.closed = ctx.closed();
+    task.ts = ctx.timestamp();
+  }
+
+  void complete(Task& task) {
+    NodeRt& n = *task.node;
+    n.running = false;
+    ++n.invocations;
+    if (task.skip) ++n.skipped;
+    else n.latency.add(task.latency_ns);
+    for (auto& [name, v] : task.metrics) {
+      MetricStats& m = metrics_[name];
+      m.min = m.count ? std::min(m.min, v) : v;
+      m.max = m.count ? std::max(m.max, v) : v;
+      ++m.count;
+      m.sum += v;
+    }
+    if (!task.error.empty()) {
+      ++n.errors;
+      const std::string msg = describe(n) + " failed at timestamp " + std::to_string(task.ts) + ": " + task.error;
+      if (n.m->on_error == OnError::Stop) {
+        if (failed_.empty()) failed_ = msg;
+        aborting_ = true;
+        stopping_ = true;
+        return;
+      }
+      spdlog::warn("{} (on_error: skip)", msg);
+      task.outputs.assign(task.outputs.size(), Packet());
+    }
+    const bool emitted_any = std::any_of(task.outputs.begin(), task.outputs.end(), [](const Packet& p) { return !p.empty(); });
+    if (n.source) {
+      if (emitted_any || !task.closed) {
+        if (n.produced > 0 && task.ts <= n.last_ts && task.error.empty()) {
+          failed_ = describe(n) + " emitted timestamp " + std::to_string(task.ts) + " after " +
+                    std::to_string(n.last_ts) + ": source timestamps must increase";
+          aborting_ = true;
+          return;
+        }
+        ++n.produced;
+        frames_ = std::max(frames_, n.produced);
+      }
+      if (task.closed) {
+        finish(n);
+        if (!emitted_any) return;
+      }
+    }
+    for (std::size_t p = 0; p < n.out_edges.size(); ++p) {
+      const Packet out = p < task.outputs.size() && !task.outputs[p].empty() ? task.outputs[p].at(task.ts) : Packet().at(task.ts);
+      for (int ei : n.out_edges[p]) push(edges_[ei], out, task.tickets);
+    }
+    if (n.sink)
+      for (const auto& tk : task.tickets) e2e_.add(std::chrono::duration<double, std::nano>(Clock::now() - tk->created).count());
+    n.fired_before = true;
+    n.last_ts = task.ts;
+    n.last_tickets.assign(task.tickets.begin(), task.tickets.end());
+    if (n.source && frame_limit_reached(n)) finish(n);
+  }
+
+  void push(EdgeRt& e, const Packet& p, const Tickets& tickets) {
+    if (nodes_[e.m->to].finished) {
+      if (!p.empty()) ++e.stats.dropped;
+      return;
+    }
+    if (e.m->back_edge) {  // only the newest value matters, and it holds no frame
+      e.q.clear();
+      e.q.push_back({p, {}});
+      ++e.stats.pushed;
+      return;
+    }
+    if (e.m->policy == QueuePolicy::Latest && e.q.size() >= e.m->capacity) drop_front(e);
+    e.q.push_back({p, tickets});
+    ++e.stats.pushed;
+    e.stats.max_queued = std::max<std::int64_t>(e.stats.max_queued, static_cast<std::int64_t>(e.q.size()));
+  }
+
+  // ------------------------------------------------------------ report
+  RunReport report(double wall_s) const {
+    RunReport r;
+    r.graph = g_.name;
+    r.frames = frames_;
+    r.wall_s = wall_s;
+    r.threads = threads_;
+    for (const NodeRt& n : nodes_) {
+      NodeStats s;
+      s.latency = n.latency.stats();
+      s.errors = n.errors;
+      s.skipped = n.skipped;
+      r.nodes[n.m->name] = s;
+    }
+    for (const EdgeRt& e : edges_) r.edges[e.key] = e.stats;
+    for (const auto& [name, m] : metrics_) {
+      MetricStats s = m;
+      s.mean = m.count ? m.sum / static_cast<double>(m.count) : 0;
+      r.metrics[name] = s;
+    }
+    r.end_to_end = e2e_.stats();
+    return r;
+  }
+
+  std::atomic<bool> stopping_{false};
+  const GraphModel& g_;
+  const RunOptions& opt_;
+  int threads_ = 1, max_in_flight_ = 4;
+  std::vector<NodeRt> nodes_;
+  std::vector<EdgeRt> edges_;
+  std::vector<int> order_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  int running_ = 0, idle_ = 0;
+  bool aborting_ = false, interrupted_ = false;
+  std::string failed_;
+  std::int64_t frames_ = 0;
+  std::map<std::string, MetricStats> metrics_;
+  Histogram e2e_;
+  Clock::time_point started_at_ = Clock::now();
+};
+
+}  // namespace
+
+RunResult run_graph(const GraphModel& graph, const RunOptions& options) { return Scheduler(graph, options).run(); }
+
+}  // namespace graspflow

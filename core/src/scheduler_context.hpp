@@ -1,0 +1,160 @@
+// Run-time state of the scheduler, and the NodeContext a node sees during one invocation.
+#pragma once
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <boost/filesystem.hpp>
+#include <chrono>
+#include <deque>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graspflow/runtime.hpp"
+#include "histogram.hpp"
+
+namespace graspflow::detail {
+
+// One frame in flight: created by a source invocation, held by every packet derived from it.
+struct Ticket {
+  explicit Ticket(std::shared_ptr<std::atomic<int>> c)
+      : counter(std::move(c)), created(std::chrono::steady_clock::now()) {
+    counter->fetch_add(1);
+  }
+  ~Ticket() { counter->fetch_sub(1); }
+  Ticket(const Ticket&) = delete;
+  Ticket& operator=(const Ticket&) = delete;
+  std::shared_ptr<std::atomic<int>> counter;
+  std::chrono::steady_clock::time_point created;
+};
+using Tickets = std::vector<std::shared_ptr<Ticket>>;
+
+struct Entry {
+  Packet packet;
+  Tickets tickets;
+};
+
+struct EdgeRt {
+  const EdgeModel* m = nullptr;
+  std::string key;
+  std::deque<Entry> q;
+  EdgeStats stats;
+  bool closed = false;  // the producer has finished
+};
+
+struct NodeRt;
+
+struct Task {
+  NodeRt* node = nullptr;
+  Timestamp ts = 0;
+  std::vector<Packet> inputs;   // per input port
+  std::vector<Packet> outputs;  // per output port, filled by emit()
+  Tickets tickets;
+  bool skip = false;  // a required input is empty: process() is not called
+  bool closed = false;
+  std::string error;
+  double latency_ns = 0;
+  std::vector<std::pair<std::string, double>> metrics;
+};
+
+struct NodeRt {
+  const NodeModel* m = nullptr;
+  std::unique_ptr<Node> instance;
+  std::vector<int> in_edge;                 // per input port: edge index, -1 unconnected
+  std::vector<std::vector<int>> out_edges;  // per output port
+  std::vector<int> fwd_inputs, back_inputs;
+  int primary = -1;
+  bool source = false, sink = false;
+  bool running = false, finished = false, started = false;
+  std::int64_t invocations = 0, produced = 0, errors = 0, skipped = 0;
+  std::shared_ptr<std::atomic<int>> in_flight = std::make_shared<std::atomic<int>>(0);
+  std::vector<Packet> held;  // sync latest: last value per input
+  bool fired_before = false;
+  Timestamp last_ts = 0;
+  std::vector<std::weak_ptr<Ticket>> last_tickets;
+  Histogram latency;
+};
+
+class TaskContext final : public NodeContext {
+ public:
+  TaskContext(const GraphModel& g, NodeRt& n, Task* task, const std::atomic<bool>& stopping)
+      : g_(g), n_(n), task_(task), stopping_(stopping) {
+    if (task_) {
+      ts_ = task_->ts;
+      task_->outputs.assign(n_.out_edges.size(), Packet());
+    }
+  }
+
+  const std::string& node_name() const override { return n_.m->name; }
+  const std::string& graph_name() const override { return g_.name; }
+  const Params& params() const override { return n_.m->params; }
+  const FrameTree& frames() const override { return g_.frames; }
+  std::string resolve_path(const std::string& path) const override {
+    boost::filesystem::path p(path);
+    if (p.is_absolute() || path.empty()) return path;
+    return (boost::filesystem::path(n_.m->base_dir) / p).lexically_normal().string();
+  }
+  Timestamp timestamp() const override { return ts_; }
+  void set_timestamp(Timestamp ts) override {
+    if (!n_.source) throw std::logic_error("node '" + n_.m->name + "': only sources set timestamps");
+    ts_ = ts;
+  }
+  std::int64_t invocation() const override { return n_.invocations; }
+
+  const Packet& input(std::string_view port) const override {
+    const auto& ins = n_.m->contract().inputs();
+    for (std::size_t i = 0; i < ins.size(); ++i)
+      if (ins[i].name == port) return task_ ? task_->inputs[i] : empty_;
+    throw std::invalid_argument("node '" + n_.m->name + "' (type '" + n_.m->type + "') has no input '" +
+                                std::string(port) + "'");
+  }
+
+  void emit(std::string_view port, Packet packet) override {
+    if (!task_) throw std::logic_error("node '" + n_.m->name + "': emit() is only allowed in process()");
+    const auto& outs = n_.m->contract().outputs();
+    for (std::size_t i = 0; i < outs.size(); ++i) {
+      if (outs[i].name != port) continue;
+      if (packet.empty()) return;
+      if (outs[i].type != packet.type() && outs[i].type != TypeId::of<AnyType>())
+        throw PacketTypeError("node '" + n_.m->name + "': output '" + outs[i].name + "' is declared " +
+                              outs[i].type.name() + " but got a packet of " + packet.type().name());
+      if (!task_->outputs[i].empty())
+        throw std::logic_error("node '" + n_.m->name + "': output '" + outs[i].name +
+                               "' emitted twice in one invocation");
+      task_->outputs[i] = std::move(packet);
+      return;
+    }
+    throw std::invalid_argument("node '" + n_.m->name + "' (type '" + n_.m->type + "') has no output '" +
+                                std::string(port) + "'");
+  }
+
+  void close() override {
+    if (!n_.source) throw std::logic_error("node '" + n_.m->name + "': only sources close");
+    closed_ = true;
+  }
+  bool closed() const { return closed_; }
+  bool stop_requested() const override { return stopping_.load(std::memory_order_relaxed); }
+
+  void record(std::string_view metric, double value) override {
+    if (task_) task_->metrics.emplace_back(std::string(metric), value);
+  }
+  void log(LogLevel level, std::string_view message) override {
+    const auto lvl = level == LogLevel::Debug  ? spdlog::level::debug
+                     : level == LogLevel::Info ? spdlog::level::info
+                     : level == LogLevel::Warn ? spdlog::level::warn
+                                               : spdlog::level::err;
+    spdlog::log(lvl, "[{}] {}", n_.m->name, message);
+  }
+
+ private:
+  const GraphModel& g_;
+  NodeRt& n_;
+  Task* task_;
+  const std::atomic<bool>& stopping_;
+  Timestamp ts_ = 0;
+  bool closed_ = false;
+  Packet empty_;
+};
+
+}  // namespace graspflow::detail

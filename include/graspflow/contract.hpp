@@ -1,0 +1,104 @@
+// Contract: what a node type declares about itself — typed inputs and outputs, parameters with
+// defaults and docs — in one static `describe()` function. The loader reads contracts before any
+// node is built, so a graph is validated completely before it runs.
+#pragma once
+
+#include <algorithm>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "graspflow/packet.hpp"
+#include "graspflow/params.hpp"
+
+namespace graspflow {
+
+struct PortSpec {
+  std::string name;
+  TypeId type;
+  std::string doc;
+  bool optional = false;  // inputs only: the node runs without it
+};
+
+enum class OnError { Stop, Skip };
+
+class Contract {
+ public:
+  explicit Contract(std::string doc = {}) : doc_(std::move(doc)) {}
+
+  template <class T>
+  Contract& input(std::string name, std::string doc) {
+    inputs_.push_back({std::move(name), TypeId::of<T>(), std::move(doc), false});
+    return *this;
+  }
+  template <class T>
+  Contract& optional_input(std::string name, std::string doc) {
+    inputs_.push_back({std::move(name), TypeId::of<T>(), std::move(doc), true});
+    return *this;
+  }
+  template <class T>
+  Contract& output(std::string name, std::string doc) {
+    outputs_.push_back({std::move(name), TypeId::of<T>(), std::move(doc), false});
+    return *this;
+  }
+
+  // A parameter with a default value.
+  template <class T>
+  ParamSpec& param(std::string name, T default_value, std::string doc) {
+    using Traits = ParamTraits<T>;
+    ParamSpec spec;
+    spec.name = std::move(name);
+    spec.type = Traits::type;
+    spec.default_value = ParamValue(static_cast<typename Traits::Stored>(to_stored(default_value)));
+    spec.doc = std::move(doc);
+    params_.push_back(std::move(spec));
+    return params_.back();
+  }
+  // A parameter the graph must set.
+  template <class T>
+  ParamSpec& required_param(std::string name, std::string doc) {
+    ParamSpec spec;
+    spec.name = std::move(name);
+    spec.type = ParamTraits<T>::type;
+    spec.doc = std::move(doc);
+    params_.push_back(std::move(spec));
+    return params_.back();
+  }
+
+  // What the node does when process() throws, unless the graph says otherwise.
+  Contract& default_on_error(OnError policy) {
+    on_error_ = policy;
+    return *this;
+  }
+
+  const std::string& doc() const { return doc_; }
+  const std::vector<PortSpec>& inputs() const { return inputs_; }
+  const std::vector<PortSpec>& outputs() const { return outputs_; }
+  const std::vector<ParamSpec>& params() const { return params_; }
+  OnError on_error() const { return on_error_; }
+
+  const PortSpec* find_input(const std::string& name) const { return find(inputs_, name); }
+  const PortSpec* find_output(const std::string& name) const { return find(outputs_, name); }
+  const ParamSpec* find_param(const std::string& name) const {
+    auto it = std::find_if(params_.begin(), params_.end(), [&](const ParamSpec& p) { return p.name == name; });
+    return it == params_.end() ? nullptr : &*it;
+  }
+
+ private:
+  static const PortSpec* find(const std::vector<PortSpec>& ports, const std::string& name) {
+    auto it = std::find_if(ports.begin(), ports.end(), [&](const PortSpec& p) { return p.name == name; });
+    return it == ports.end() ? nullptr : &*it;
+  }
+  template <class T>
+  static auto to_stored(const T& v) {
+    if constexpr (std::is_same_v<T, const char*> || std::is_array_v<T>) return std::string(v);
+    else return v;
+  }
+
+  std::string doc_;
+  std::vector<PortSpec> inputs_, outputs_;
+  std::vector<ParamSpec> params_;
+  OnError on_error_ = OnError::Stop;
+};
+
+}  // namespace graspflow

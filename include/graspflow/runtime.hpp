@@ -1,0 +1,187 @@
+// Embedding API of the graspflow core: load plugins, load and validate a graph, run it.
+// The `graspflow` CLI, the node test harness and the benchmarks are built on this.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graspflow/contract.hpp"
+#include "graspflow/frames.hpp"
+#include "graspflow/node.hpp"
+#include "graspflow/plugin.hpp"
+
+namespace graspflow {
+
+// ---------------------------------------------------------------- diagnostics
+struct SourceLoc {
+  std::string file;
+  int line = 0, col = 0;  // 1-based; 0 when unknown
+};
+
+struct Diagnostic {
+  enum class Severity { Error, Warning };
+  Severity severity = Severity::Error;
+  SourceLoc loc;
+  std::string message;
+  // "FILE:LINE:COL: error: MESSAGE" (or "FILE: error: ..." without a position).
+  std::string str() const;
+};
+
+bool has_errors(const std::vector<Diagnostic>& diagnostics);
+
+// ---------------------------------------------------------------- plugins
+class PluginRegistry {
+ public:
+  struct Entry {
+    const NodeType* type = nullptr;
+    Contract contract;
+    std::string plugin;   // plugin name
+    std::string origin;   // the library's path, or "<builtin>"
+    std::shared_ptr<void> library;  // keeps the .so loaded while anything uses the type
+  };
+
+  PluginRegistry();
+  ~PluginRegistry();
+  PluginRegistry(const PluginRegistry&) = delete;
+  PluginRegistry& operator=(const PluginRegistry&) = delete;
+
+  // Loads one plugin library. Problems (load failure, ABI mismatch, duplicate node types)
+  // are appended to `errors` as complete messages naming the file(s).
+  bool load_library(const std::string& path, std::vector<std::string>& errors);
+  // Loads every graspflow plugin (libgraspflow_*.so) in each directory, in order.
+  void load_directories(const std::vector<std::string>& dirs, std::vector<std::string>& errors);
+  // Registers a node type linked into the current process (tests, tools).
+  void add_builtin(const NodeType& type, const std::string& plugin = "builtin");
+
+  const Entry* find(const std::string& type_name) const;
+  std::vector<std::string> type_names() const;  // sorted
+  std::vector<std::string> libraries() const;   // loaded library paths
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Directories searched for plugins, in order: the given --plugin-path entries,
+// GRASPFLOW_PLUGIN_PATH (':'-separated), the build tree the CLI runs from, the install prefix.
+std::vector<std::string> plugin_search_path(const std::vector<std::string>& cli_paths);
+
+// ---------------------------------------------------------------- graph model
+enum class QueuePolicy { Block, Latest };
+enum class SyncPolicy { Exact, Nearest, Latest };
+
+struct NodeModel {
+  std::string name, type;
+  SourceLoc loc;
+  std::string base_dir;  // directory of the file that declared the node (relative paths)
+  const PluginRegistry::Entry* entry = nullptr;
+  Params params;
+  OnError on_error = OnError::Stop;
+  SyncPolicy sync = SyncPolicy::Exact;
+  Timestamp tolerance_ns = 0;  // nearest
+  int primary_input = 0;       // nearest/latest: the input whose packets trigger the node
+  const Contract& contract() const { return entry->contract; }
+};
+
+struct EdgeModel {
+  int from = -1, from_port = -1, to = -1, to_port = -1;  // node and port indices
+  std::string text;                                      // "a.out -> b.in"
+  std::size_t capacity = 4;
+  QueuePolicy policy = QueuePolicy::Block;
+  bool back_edge = false;
+  SourceLoc loc;
+};
+
+struct GraphModel {
+  std::string name, description, file;
+  std::vector<NodeModel> nodes;
+  std::vector<EdgeModel> edges;
+  FrameTree frames;
+  int max_in_flight = 4;
+  std::vector<int> topo_order;  // forward edges only
+};
+
+struct LoadOptions {
+  // "node.param=value" overrides (value parsed as YAML), as given to `--set`.
+  std::vector<std::string> overrides;
+};
+
+struct LoadedGraph {
+  std::shared_ptr<const GraphModel> model;  // null when there are errors
+  std::vector<Diagnostic> diagnostics;      // errors and warnings, in file order
+  bool ok() const { return model != nullptr; }
+};
+
+LoadedGraph load_graph_file(const std::string& path, const PluginRegistry& registry,
+                            const LoadOptions& options = {});
+// `display_name` stands for the file in diagnostics; includes resolve against `base_dir`.
+LoadedGraph load_graph_text(const std::string& yaml, const std::string& display_name,
+                            const PluginRegistry& registry, const LoadOptions& options = {},
+                            const std::string& base_dir = ".");
+
+// Graphviz rendering of a validated graph.
+std::string to_dot(const GraphModel& graph);
+
+// ---------------------------------------------------------------- running
+struct LatencyStats {
+  std::int64_t count = 0;
+  double mean_ms = 0, p50_ms = 0, p99_ms = 0, max_ms = 0;
+};
+
+struct NodeStats {
+  LatencyStats latency;
+  std::int64_t errors = 0;
+  std::int64_t skipped = 0;  // invocations not run because a required input was empty
+};
+
+struct EdgeStats {
+  std::int64_t pushed = 0, dropped = 0, max_queued = 0;
+};
+
+struct MetricStats {
+  std::int64_t count = 0;
+  double mean = 0, min = 0, max = 0, sum = 0;
+};
+
+struct RunReport {
+  std::string graph;
+  std::int64_t frames = 0;  // source invocations that produced data
+  double wall_s = 0;
+  int threads = 1;
+  std::map<std::string, NodeStats> nodes;
+  std::map<std::string, EdgeStats> edges;
+  std::map<std::string, MetricStats> metrics;
+  LatencyStats end_to_end;
+  std::string to_json() const;
+  std::string to_table() const;
+};
+
+struct RunOptions {
+  int threads = 0;              // 0: std::thread::hardware_concurrency()
+  std::int64_t frames = -1;     // stop after N frames per source; -1: until sources close
+  int max_in_flight = 0;        // 0: the graph's value
+  const std::atomic<int>* interrupt = nullptr;  // 1: drain and stop; >=2: stop now
+  // Called for every node instance after construction, before start() (harness, tools).
+  std::function<void(const NodeModel&, Node&)> on_create;
+  // Called about 4x a second from the thread that called run_graph (progress lines).
+  std::function<void(std::int64_t frames, double wall_s)> on_progress;
+};
+
+struct RunResult {
+  bool ok = false;
+  bool interrupted = false;
+  std::string error;  // names graph, node, type and timestamp when a node failed
+  RunReport report;
+};
+
+RunResult run_graph(const GraphModel& graph, const RunOptions& options = {});
+
+// Levenshtein-based suggestion ("" when nothing is close), used for did-you-mean hints.
+std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
+
+}  // namespace graspflow
