@@ -4,6 +4,7 @@
 #include <map>
 #include <regex>
 #include <set>
+#include <tuple>
 
 #include "frames_parse.hpp"
 #include "graph_parse.hpp"
@@ -73,7 +74,7 @@ class Validator {
     FrameTree frames;
     for (const auto& f : raw.frames) add_frame(*f.file, f.node, frames, sink_);
     model->frames = frames;
-    if (raw.max_in_flight) {
+    if (raw.max_in_flight_file) {
       ParamSpec spec{"max_in_flight", ParamType::Int, {}, "", 1.0, {}, {}};
       ParamValue v;
       std::string err;
@@ -304,10 +305,11 @@ class Validator {
     const auto names = port_names(ports);
     auto p = std::find(names.begin(), names.end(), e.port);
     if (p == names.end()) {
-      std::string hint = did_you_mean(e.port, names);
+      const std::string best = closest_match(e.port, names);
       sink_.error(loc_of(f, scalar, e.port_offset),
                   who + "node '" + e.node + "' (type '" + it->type + "') has no " + (output ? "output" : "input") + " '" +
-                      e.port + "'" + hint + " (" + list_or_none(names, output ? "outputs" : "inputs") + ")");
+                      e.port + "' (" + (best.empty() ? "" : "did you mean '" + best + "'? ") +
+                      list_or_none(names, output ? "outputs" : "inputs") + ")");
       return false;
     }
     port = static_cast<int>(p - names.begin());
@@ -366,6 +368,8 @@ class Validator {
         sink_.error(em.loc, "edge must be 'node.port -> node.port' or a map {from, to, queue, policy, back_edge}");
         continue;
       }
+      named_inputs_.insert({to.node, to.port});
+      named_outputs_.insert({from.node, from.port});  // even if this edge is invalid: no cascade of "not connected"
       const bool ok_from = endpoint(f, from_n, from, true, em.text, model, em.from, em.from_port);
       const bool ok_to = endpoint(f, to_n, to, false, em.text, model, em.to, em.to_port);
       if (!ok_from || !ok_to) continue;
@@ -433,7 +437,7 @@ class Validator {
         const bool connected = std::any_of(model.edges.begin(), model.edges.end(), [&](const EdgeModel& e) {
           return e.to == static_cast<int>(i) && e.to_port == static_cast<int>(p);
         });
-        if (!connected && !ins[p].optional)
+        if (!connected && !ins[p].optional && !named_inputs_.count({nm.name, ins[p].name}))
           sink_.error(nm.loc, "node '" + nm.name + "': required input '" + ins[p].name + "' (" + ins[p].type.name() +
                                   ") is not connected");
       }
@@ -442,7 +446,7 @@ class Validator {
         const bool connected = std::any_of(model.edges.begin(), model.edges.end(), [&](const EdgeModel& e) {
           return e.from == static_cast<int>(i) && e.from_port == static_cast<int>(p);
         });
-        if (!connected) sink_.warning(nm.loc, "node '" + nm.name + "': output '" + outs[p].name + "' is not connected");
+        if (!connected && !named_outputs_.count({nm.name, outs[p].name})) sink_.warning(nm.loc, "node '" + nm.name + "': output '" + outs[p].name + "' is not connected");
       }
     }
   }
@@ -505,6 +509,7 @@ class Validator {
   DiagnosticSink& sink_;
   std::vector<Override> overrides_;
   std::vector<std::string> node_names_;
+  std::set<std::pair<std::string, std::string>> named_inputs_, named_outputs_;
 };
 
 LoadedGraph finish(RawGraph& raw, DiagnosticSink& sink, const PluginRegistry& registry, const LoadOptions& options) {
@@ -512,6 +517,15 @@ LoadedGraph finish(RawGraph& raw, DiagnosticSink& sink, const PluginRegistry& re
   std::shared_ptr<GraphModel> model;
   if (!raw.files.empty()) model = Validator(registry, sink).build(raw, options);
   out.diagnostics = sink.list;
+  std::vector<std::string> files;
+  for (const auto& f : raw.files) files.push_back(f->path);
+  auto rank = [&](const Diagnostic& d) {
+    const auto it = std::find(files.begin(), files.end(), d.loc.file);
+    return std::make_tuple(it == files.end() ? files.size() : static_cast<std::size_t>(it - files.begin()), d.loc.line,
+                           d.loc.col);
+  };
+  std::stable_sort(out.diagnostics.begin(), out.diagnostics.end(),
+                   [&](const Diagnostic& a, const Diagnostic& b) { return rank(a) < rank(b); });
   if (!sink.failed() && model) out.model = model;
   return out;
 }

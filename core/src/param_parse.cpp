@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 namespace graspflow::detail {
@@ -60,7 +61,11 @@ bool to_bool(const YAML::Node& n, bool& out) {
 }
 
 std::string bounds(const ParamSpec& spec) {
-  auto f = [](double v) { return format_param(ParamValue(v)); };
+  auto f = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return std::string(buf);
+  };
   if (spec.min && spec.max) return "[" + f(*spec.min) + ", " + f(*spec.max) + "]";
   if (spec.min) return ">= " + f(*spec.min);
   return "<= " + f(*spec.max);

@@ -179,9 +179,7 @@ class Scheduler {
     if (interrupted_ || aborting_) stopping_ = true;
   }
 
-  bool all_finished() const {
-    return std::all_of(nodes_.begin(), nodes_.end(), [](const NodeRt& n) { return n.finished; });
-  }
+  bool all_finished() const { return finished_count_ == static_cast<std::int64_t>(nodes_.size()); }
 
   std::string queue_state() const {
     std::string s;
@@ -190,10 +188,14 @@ class Scheduler {
     return s.empty() ? "no packets queued" : s;
   }
 
+  // Downstream nodes first. A scan that finishes a node may make its consumers finishable, so
+  // scan again until nothing changes.
   bool pick(Task& task) {
-    for (int idx : order_)
-      if (try_take(nodes_[idx], task)) return true;
-    return false;
+    for (std::int64_t before = finished_count_;; before = finished_count_) {
+      for (int idx : order_)
+        if (try_take(nodes_[idx], task)) return true;
+      if (finished_count_ == before) return false;
+    }
   }
 
   // ------------------------------------------------------------ readiness
@@ -386,6 +388,7 @@ class Scheduler {
   void finish(NodeRt& n) {
     if (n.finished) return;
     n.finished = true;
+    ++finished_count_;
     for (int ei : n.in_edge) {
       if (ei < 0) continue;
       EdgeRt& e = edges_[ei];
@@ -524,6 +527,7 @@ class Scheduler {
   bool aborting_ = false, interrupted_ = false;
   std::string failed_;
   std::int64_t frames_ = 0;
+  std::int64_t finished_count_ = 0;
   std::map<std::string, MetricStats> metrics_;
   Histogram e2e_;
   Clock::time_point started_at_ = Clock::now();

@@ -1,0 +1,227 @@
+// Node types for the framework's own tests (loader, scheduler, CLI). Built as a real plugin
+// library into build/lib/graspflow/test-plugins, so the tests go through the real loader.
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+#include "graspflow/plugin.hpp"
+#include "graspflow/types/image.hpp"
+
+namespace gf = graspflow;
+
+namespace {
+
+void busy_wait_us(double us) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double, std::micro>(us);
+  while (std::chrono::steady_clock::now() < end) {
+  }
+}
+
+// Emits 0, 1, 2, ... at timestamps start_ns + i * step_ns.
+class Counter : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test source: counts");
+    c.output<std::int64_t>("value", "the invocation index");
+    c.param<std::int64_t>("count", 10, "values to emit; -1: forever").at_least(-1);
+    c.param<std::int64_t>("step_ns", 1000000, "timestamp step").at_least(1);
+    c.param<std::int64_t>("start_ns", 0, "first timestamp");
+    c.param<double>("period_ms", 0.0, "sleep per value (a real-time source)").at_least(0);
+    c.param<std::int64_t>("skip_every", 0, "emit nothing on every n-th frame (0: never)").at_least(0);
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    const auto& p = ctx.params();
+    const std::int64_t i = ctx.invocation();
+    if (p.get<std::int64_t>("count") >= 0 && i >= p.get<std::int64_t>("count")) return ctx.close();
+    if (p.get<double>("period_ms") > 0)
+      std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(p.get<double>("period_ms")));
+    ctx.set_timestamp(p.get<std::int64_t>("start_ns") + i * p.get<std::int64_t>("step_ns"));
+    const std::int64_t skip = p.get<std::int64_t>("skip_every");
+    if (skip > 0 && i % skip == skip - 1) return;
+    ctx.emit<std::int64_t>("value", i);
+  }
+};
+
+class Passthrough : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test: forwards its input");
+    c.input<gf::AnyType>("in", "anything");
+    c.output<gf::AnyType>("out", "the same packet");
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override { ctx.emit("out", ctx.input("in")); }
+};
+
+// out = in * factor + offset, optionally burning CPU for work_us (benchmarks, parallelism tests).
+class Affine : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test: integer affine map");
+    c.input<std::int64_t>("in", "value");
+    c.output<std::int64_t>("out", "in * factor + offset");
+    c.param<std::int64_t>("factor", 1, "multiplier");
+    c.param<std::int64_t>("offset", 0, "added");
+    c.param<double>("work_us", 0.0, "CPU time to burn per call").range(0, 1e6);
+    c.param<double>("sleep_ms", 0.0, "time to sleep per call").range(0, 1e4);
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    const auto& p = ctx.params();
+    if (p.get<double>("work_us") > 0) busy_wait_us(p.get<double>("work_us"));
+    if (p.get<double>("sleep_ms") > 0)
+      std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(p.get<double>("sleep_ms")));
+    ctx.emit<std::int64_t>("out", ctx.in<std::int64_t>("in") * p.get<std::int64_t>("factor") + p.get<std::int64_t>("offset"));
+  }
+};
+
+// out = a + b (+ c when present). Optional `c` may be fed by a back edge.
+class Sum : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test: adds its inputs");
+    c.input<std::int64_t>("a", "first");
+    c.input<std::int64_t>("b", "second");
+    c.optional_input<std::int64_t>("c", "added when present");
+    c.output<std::int64_t>("out", "a + b (+ c)");
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    std::int64_t v = ctx.in<std::int64_t>("a") + ctx.in<std::int64_t>("b");
+    if (ctx.has("c")) v += ctx.in<std::int64_t>("c");
+    ctx.emit("out", v);
+  }
+};
+
+// Running total with an optional back-edge input: out = in + previous (the value fed back).
+class Accumulate : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test: adds the previous frame's output (back edge) to its input");
+    c.input<std::int64_t>("in", "value");
+    c.optional_input<std::int64_t>("previous", "the last output, through a back edge");
+    c.output<std::int64_t>("out", "in + previous");
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    std::int64_t v = ctx.in<std::int64_t>("in");
+    if (ctx.has("previous")) v += ctx.in<std::int64_t>("previous");
+    ctx.emit("out", v);
+  }
+};
+
+// Sink: records `value` and a checksum of the sequence (order-sensitive) as named metrics.
+class Record : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test sink: records values");
+    c.input<std::int64_t>("in", "value");
+    c.param<std::string>("metric", "value", "name of the metric to record");
+    c.param<double>("sleep_ms", 0.0, "time to sleep per call (a slow consumer)").range(0, 1e4);
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    if (ctx.params().get<double>("sleep_ms") > 0)
+      std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(ctx.params().get<double>("sleep_ms")));
+    const std::int64_t v = ctx.in<std::int64_t>("in");
+    checksum_ = (checksum_ * 1000003u + static_cast<std::uint64_t>(v) + 7u) % 1000000007u;
+    ctx.record(ctx.params().get<std::string>("metric"), static_cast<double>(v));
+    ctx.record(ctx.params().get<std::string>("metric") + "_ts", static_cast<double>(ctx.timestamp()));
+    ctx.record(ctx.params().get<std::string>("metric") + "_checksum", static_cast<double>(checksum_));
+  }
+  void stop(gf::NodeContext& ctx) override { ctx.log(gf::LogLevel::Info, "stopped"); }
+
+ private:
+  std::uint64_t checksum_ = 0;
+};
+
+// Throws on the invocations listed in `fail_on`.
+class Fail : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test: throws on chosen invocations");
+    c.input<std::int64_t>("in", "value");
+    c.output<std::int64_t>("out", "the value, when not failing");
+    c.param<std::vector<std::int64_t>>("fail_on", std::vector<std::int64_t>{3}, "invocations that throw");
+    c.param<bool>("fail_start", false, "throw in start()");
+    return c;
+  }
+  void start(gf::NodeContext& ctx) override {
+    if (ctx.params().get<bool>("fail_start")) throw std::runtime_error("cannot open device");
+  }
+  void process(gf::NodeContext& ctx) override {
+    for (auto i : ctx.params().get<std::vector<std::int64_t>>("fail_on"))
+      if (i == ctx.invocation()) throw std::runtime_error("injected failure on value " + std::to_string(ctx.in<std::int64_t>("in")));
+    ctx.emit("out", ctx.in<std::int64_t>("in"));
+  }
+};
+
+// A node with every kind of parameter (loader tests).
+class Configurable : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test: parameter kinds");
+    c.input<std::int64_t>("in", "value");
+    c.output<std::int64_t>("out", "the value");
+    c.output<std::int64_t>("debug", "the value again");
+    c.required_param<std::string>("model", "required path");
+    c.param<std::string>("mode", "fast", "a choice").one_of({"fast", "accurate"});
+    c.param<std::int64_t>("kernel", 5, "odd size").range(1, 99);
+    c.param<double>("sigma", 1.6, "scale").range(0.1, 10);
+    c.param<bool>("enabled", true, "a flag");
+    c.param<std::vector<double>>("offset", std::vector<double>{0, 0, 0}, "xyz");
+    c.param<std::vector<std::string>>("labels", std::vector<std::string>{}, "names");
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override { ctx.emit("out", ctx.in<std::int64_t>("in")); }
+};
+
+class ImageSource : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test source: black images");
+    c.output<gf::Image>("image", "a 64x48 black image");
+    c.param<std::int64_t>("count", 3, "images to emit");
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    if (ctx.invocation() >= ctx.params().get<std::int64_t>("count")) return ctx.close();
+    gf::Image img;
+    img.mat = cv::Mat::zeros(48, 64, CV_8UC3);
+    ctx.emit("image", img);
+  }
+};
+
+class ImageSink : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test sink: counts image pixels");
+    c.input<gf::Image>("image", "an image");
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    ctx.record("pixels", static_cast<double>(ctx.in<gf::Image>("image").mat.total()));
+  }
+};
+
+// Emits a packet of the wrong type on its declared output (runtime type check test).
+class WrongType : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test: emits a double on an int64 port");
+    c.input<std::int64_t>("in", "value");
+    c.output<std::int64_t>("out", "declared int64");
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override { ctx.emit<double>("out", 1.5); }
+};
+
+}  // namespace
+
+GRASPFLOW_PLUGIN("test_nodes", "1.0.0", GRASPFLOW_NODE(Counter, "counter"), GRASPFLOW_NODE(Passthrough, "passthrough"),
+                 GRASPFLOW_NODE(Affine, "affine"), GRASPFLOW_NODE(Sum, "sum"), GRASPFLOW_NODE(Accumulate, "accumulate"),
+                 GRASPFLOW_NODE(Record, "record"), GRASPFLOW_NODE(Fail, "fail"),
+                 GRASPFLOW_NODE(Configurable, "configurable"), GRASPFLOW_NODE(ImageSource, "image_source"),
+                 GRASPFLOW_NODE(ImageSink, "image_sink"), GRASPFLOW_NODE(WrongType, "wrong_type"))
