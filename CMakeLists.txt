@@ -54,12 +54,15 @@ set_target_properties(graspflow_sdk PROPERTIES EXPORT_NAME sdk)
 
 include(cmake/GraspflowPlugin.cmake)
 
-add_subdirectory(core)
-add_subdirectory(plugins)
-
 if(GRASPFLOW_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
+  include(cmake/GraspflowTesting.cmake)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(plugins)
+if(GRASPFLOW_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(GRASPFLOW_BUILD_BENCHMARKS)

@@ -1,7 +1,5 @@
 # Plugins for the framework's tests. test_nodes goes to its own directory; the broken ones to
 # another, so that a normal search path never meets them.
-set(GRASPFLOW_TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/lib/graspflow/test-plugins CACHE INTERNAL "")
-set(GRASPFLOW_BROKEN_PLUGIN_DIR ${PROJECT_BINARY_DIR}/lib/graspflow/broken-plugins CACHE INTERNAL "")
 graspflow_add_plugin(test_nodes SOURCES test_nodes.cpp OUTPUT_DIR ${GRASPFLOW_TEST_PLUGIN_DIR})
 graspflow_add_plugin(bad_abi SOURCES bad_abi.cpp OUTPUT_DIR ${GRASPFLOW_BROKEN_PLUGIN_DIR}/abi)
 graspflow_add_plugin(duplicate SOURCES duplicate.cpp OUTPUT_DIR ${GRASPFLOW_BROKEN_PLUGIN_DIR}/duplicate)
