@@ -243,7 +243,10 @@ class Validator {
     const YAML::Node n = rn.body["sync"];
     if (!n) return;
     const std::string who = "node '" + rn.name + "': ";
-    YAML::Node policy = n, tol, primary;
+    // Fresh handles, never reassigned: assigning to a yaml-cpp Node writes through to the node it refers to.
+    const YAML::Node policy = n.IsMap() ? n["policy"] : n;
+    const YAML::Node tol = n.IsMap() ? n["tolerance_ms"] : YAML::Node();
+    const YAML::Node primary = n.IsMap() ? n["primary"] : YAML::Node();
     if (n.IsMap()) {
       for (auto it = n.begin(); it != n.end(); ++it) {
         const std::string k = it->first.Scalar();
@@ -251,9 +254,6 @@ class Validator {
           sink_.error(loc_of(f, it->first), who + "unknown sync key '" + k + "'" + did_you_mean(k, kSyncKeys) +
                                                 "; allowed: " + join(kSyncKeys));
       }
-      policy = n["policy"];
-      tol = n["tolerance_ms"];
-      primary = n["primary"];
       if (!policy) {
         sink_.error(loc_of(f, n), who + "sync needs a 'policy' (exact, nearest or latest)");
         return;

@@ -254,9 +254,7 @@ class Scheduler {
       case SyncPolicy::Latest: ready = take_latest(n, task); break;
     }
     if (!ready) {
-      const bool inputs_closed = std::all_of(n.fwd_inputs.begin(), n.fwd_inputs.end(),
-                                             [&](int p) { return edges_[n.in_edge[p]].closed; });
-      if (inputs_closed && !can_fire_later(n)) finish(n);
+      if (cannot_fire_again(n)) finish(n);
       return false;
     }
     task.node = &n;
@@ -268,11 +266,13 @@ class Scheduler {
     return true;
   }
 
-  // With all producers closed, is there still a set to fire on?
-  bool can_fire_later(const NodeRt& n) const {
-    if (n.m->sync == SyncPolicy::Exact)
-      return std::all_of(n.fwd_inputs.begin(), n.fwd_inputs.end(), [&](int p) { return !edges_[n.in_edge[p]].q.empty(); });
-    return n.primary >= 0 && !edges_[n.in_edge[n.primary]].q.empty();
+  // An input stream has ended when its producer finished and nothing of it is left queued.
+  // Exact sync needs every input, nearest and latest their primary: once that has ended the node
+  // can never fire again, and finishing it lets the other producers drain instead of blocking.
+  bool cannot_fire_again(const NodeRt& n) const {
+    auto ended = [&](int p) { return edges_[n.in_edge[p]].closed && edges_[n.in_edge[p]].q.empty(); };
+    if (n.m->sync == SyncPolicy::Exact) return std::any_of(n.fwd_inputs.begin(), n.fwd_inputs.end(), ended);
+    return n.primary < 0 || ended(n.primary);
   }
 
   bool take_exact(NodeRt& n, Task& task) {

@@ -2,6 +2,7 @@
 // library into build/lib/graspflow/test-plugins, so the tests go through the real loader.
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 #include <thread>
 
@@ -120,9 +121,11 @@ class Record : public gf::Node {
     c.input<std::int64_t>("in", "value");
     c.param<std::string>("metric", "value", "name of the metric to record");
     c.param<double>("sleep_ms", 0.0, "time to sleep per call (a slow consumer)").range(0, 1e4);
+    c.param<std::string>("stop_file", "", "stop() writes the number of values seen into this file");
     return c;
   }
   void process(gf::NodeContext& ctx) override {
+    ++seen_;
     if (ctx.params().get<double>("sleep_ms") > 0)
       std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(ctx.params().get<double>("sleep_ms")));
     const std::int64_t v = ctx.in<std::int64_t>("in");
@@ -131,10 +134,14 @@ class Record : public gf::Node {
     ctx.record(ctx.params().get<std::string>("metric") + "_ts", static_cast<double>(ctx.timestamp()));
     ctx.record(ctx.params().get<std::string>("metric") + "_checksum", static_cast<double>(checksum_));
   }
-  void stop(gf::NodeContext& ctx) override { ctx.log(gf::LogLevel::Info, "stopped"); }
+  void stop(gf::NodeContext& ctx) override {
+    const std::string path = ctx.params().get<std::string>("stop_file");
+    if (!path.empty()) std::ofstream(path) << seen_ << "\n";
+  }
 
  private:
   std::uint64_t checksum_ = 0;
+  std::int64_t seen_ = 0;
 };
 
 // Throws on the invocations listed in `fail_on`.
