@@ -71,12 +71,24 @@ if(GRASPFLOW_BUILD_BENCHMARKS)
 endif()
 
 # ---------------------------------------------------------------- install + CMake package
+# `cmake --install BUILD --prefix P` gives the SDK: P/include/graspflow, P/lib/libgraspflow_core.so,
+# P/bin/graspflow (finding the core through its RPATH), P/lib/graspflow/plugins and the CMake
+# package in P/lib/cmake/graspflow. Every destination is relative, so --prefix is honoured.
 install(DIRECTORY include/graspflow DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The core is installed by core/CMakeLists.txt into the same export set; consumers see it as
+# graspflow::core rather than graspflow::graspflow_core.
+set_target_properties(graspflow_core PROPERTIES EXPORT_NAME core)
 install(TARGETS graspflow_sdk EXPORT graspflowTargets)
-install(EXPORT graspflowTargets NAMESPACE graspflow:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspflow)
+set(GRASPFLOW_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/graspflow)
+install(EXPORT graspflowTargets NAMESPACE graspflow:: DESTINATION ${GRASPFLOW_PACKAGE_DIR})
 include(CMakePackageConfigHelpers)
+# Relative install paths, turned into paths relative to the installed config file.
+set(GRASPFLOW_CONFIG_BINDIR ${CMAKE_INSTALL_BINDIR})
+set(GRASPFLOW_CONFIG_PLUGINDIR ${CMAKE_INSTALL_LIBDIR}/graspflow/plugins)
 configure_package_config_file(cmake/graspflowConfig.cmake.in ${PROJECT_BINARY_DIR}/graspflowConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspflow)
+  INSTALL_DESTINATION ${GRASPFLOW_PACKAGE_DIR}
+  PATH_VARS GRASPFLOW_CONFIG_BINDIR GRASPFLOW_CONFIG_PLUGINDIR)
+# 0.x releases may break the API between minor versions.
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/graspflowConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/graspflowConfig.cmake ${PROJECT_BINARY_DIR}/graspflowConfigVersion.cmake
-  cmake/GraspflowPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspflow)
+  cmake/GraspflowPlugin.cmake DESTINATION ${GRASPFLOW_PACKAGE_DIR})

@@ -14,7 +14,7 @@ target_link_libraries(graspflow_core
   PRIVATE yaml-cpp Boost::filesystem nlohmann_json::nlohmann_json spdlog::spdlog)
 target_compile_definitions(graspflow_core PRIVATE GRASPFLOW_INSTALL_PLUGIN_DIR="${GRASPFLOW_INSTALL_PLUGIN_DIR}")
 graspflow_warnings(graspflow_core)
-install(TARGETS graspflow_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS graspflow_core EXPORT graspflowTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 add_executable(graspflow cli/main.cpp cli/commands.cpp)
 target_link_libraries(graspflow PRIVATE graspflow_core CLI11::CLI11 nlohmann_json::nlohmann_json)
