@@ -1,0 +1,142 @@
+// imgproc: synthetic frames and classic OpenCV steps (blur, Canny, contours, moments).
+//
+// Example graph (graphs/demo.yaml):
+//   frames:   {type: synthetic_frames, params: {count: 300}}
+//   blur:     {type: gaussian_blur, params: {kernel: 5}}
+//   edges:    {type: canny_edges}
+//   contours: {type: find_contours}
+//   blobs:    {type: contour_moments}
+//   frames.image -> blur.image -> edges.image ... -> blobs.contours
+#include "graspflow/plugin.hpp"
+#include "graspflow/types/contours.hpp"
+#include "graspflow/types/image.hpp"
+#include "graspflow/types/object_poses.hpp"
+#include "kernels.hpp"
+
+namespace gf = graspflow;
+
+namespace {
+
+class SyntheticFrames : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("Deterministic moving shapes on a gradient: a camera stand-in for demos and benchmarks");
+    c.output<gf::Image>("image", "bgr8 frame");
+    c.param<std::int64_t>("count", 100, "frames to produce; -1: endless").at_least(-1);
+    c.param<std::int64_t>("width", 640, "pixels").range(16, 8192);
+    c.param<std::int64_t>("height", 480, "pixels").range(16, 8192);
+    c.param<std::int64_t>("shapes", 5, "moving shapes per frame").range(0, 64);
+    c.param<double>("fps", 30.0, "frame rate used for the timestamps").range(0.1, 10000);
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    const auto& p = ctx.params();
+    const std::int64_t i = ctx.invocation();
+    if (p.get<std::int64_t>("count") >= 0 && i >= p.get<std::int64_t>("count")) return ctx.close();
+    ctx.set_timestamp(static_cast<gf::Timestamp>(static_cast<double>(i) * 1e9 / p.get<double>("fps")));
+    gf::Image img;
+    img.mat = gf::imgproc::synthetic_frame(static_cast<int>(i), p.get<int>("width"), p.get<int>("height"),
+                                           p.get<int>("shapes"));
+    img.frame_id = "synthetic_camera";
+    ctx.emit("image", std::move(img));
+  }
+};
+
+class GaussianBlur : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("Gaussian smoothing (cv::GaussianBlur)");
+    c.input<gf::Image>("image", "any image");
+    c.output<gf::Image>("image", "the smoothed image");
+    c.param<std::int64_t>("kernel", 5, "kernel size in pixels, odd").range(1, 99);
+    c.param<double>("sigma", 0.0, "standard deviation; 0: derived from the kernel size").range(0, 100);
+    return c;
+  }
+  void start(gf::NodeContext& ctx) override {
+    if (ctx.params().get<int>("kernel") % 2 == 0)
+      throw std::invalid_argument("parameter 'kernel' must be odd, got " + std::to_string(ctx.params().get<int>("kernel")));
+  }
+  void process(gf::NodeContext& ctx) override {
+    const auto& in = ctx.in<gf::Image>("image");
+    if (in.mat.empty()) throw std::invalid_argument("input 'image' is empty");
+    gf::Image out = in;
+    out.mat = gf::imgproc::gaussian_blur(in.mat, ctx.params().get<int>("kernel"), ctx.params().get<double>("sigma"));
+    ctx.emit("image", std::move(out));
+  }
+};
+
+class CannyEdges : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("Canny edge map (colour input is converted to grey first)");
+    c.input<gf::Image>("image", "bgr8 or mono8");
+    c.output<gf::Image>("edges", "mono8, 255 on edges");
+    c.param<double>("low", 50.0, "hysteresis low threshold").range(0, 10000);
+    c.param<double>("high", 150.0, "hysteresis high threshold").range(0, 10000);
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    const auto& in = ctx.in<gf::Image>("image");
+    if (in.mat.empty()) throw std::invalid_argument("input 'image' is empty");
+    gf::Image out;
+    out.mat = gf::imgproc::canny_edges(gf::imgproc::to_grey(in.mat), ctx.params().get<double>("low"),
+                                       ctx.params().get<double>("high"));
+    out.encoding = "mono8";
+    out.frame_id = in.frame_id;
+    out.camera = in.camera;
+    ctx.emit("edges", std::move(out));
+  }
+};
+
+class FindContours : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("Outer contours of a binary image (cv::findContours, RETR_EXTERNAL)");
+    c.input<gf::Image>("image", "mono8 binary image (edges or a mask)");
+    c.output<gf::Contours>("contours", "contours enclosing at least min_area");
+    c.param<double>("min_area", 20.0, "smallest enclosed area kept, pixels").at_least(0);
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    const auto& in = ctx.in<gf::Image>("image");
+    if (in.mat.empty() || in.mat.type() != CV_8UC1)
+      throw std::invalid_argument("input 'image' must be a non-empty mono8 image");
+    gf::Contours out;
+    out.items = gf::imgproc::external_contours(in.mat, ctx.params().get<double>("min_area"));
+    out.image_size = in.mat.size();
+    out.frame_id = in.frame_id;
+    ctx.emit("contours", std::move(out));
+  }
+};
+
+class ContourMoments : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("Centroid (m10/m00, m01/m00), area and orientation of each contour, from image moments");
+    c.input<gf::Contours>("contours", "contours");
+    c.output<gf::ObjectPoses>("blobs", "one image-plane pose per contour: pixel = centroid, angle, box");
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    const auto& in = ctx.in<gf::Contours>("contours");
+    gf::ObjectPoses out;
+    out.frame_id = in.frame_id;
+    for (const auto& b : gf::imgproc::blobs_from_contours(in.items)) {
+      gf::ObjectPose p;
+      p.id = "blob";
+      p.pixel = b.centroid;
+      p.angle_deg = b.angle_deg;
+      p.box = b.box;
+      p.confidence = 1.0;
+      out.objects.push_back(p);
+    }
+    ctx.record("blobs", static_cast<double>(out.objects.size()));
+    ctx.emit("blobs", std::move(out));
+  }
+};
+
+}  // namespace
+
+GRASPFLOW_PLUGIN("imgproc", "0.1.0", GRASPFLOW_NODE(SyntheticFrames, "synthetic_frames"),
+                 GRASPFLOW_NODE(GaussianBlur, "gaussian_blur"), GRASPFLOW_NODE(CannyEdges, "canny_edges"),
+                 GRASPFLOW_NODE(FindContours, "find_contours"), GRASPFLOW_NODE(ContourMoments, "contour_moments"))
