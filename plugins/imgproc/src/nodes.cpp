@@ -8,7 +8,11 @@
 //   blobs:    {type: contour_moments}
 //   frames.image -> blur.image -> edges.image ... -> blobs.contours
 #include "graspflow/plugin.hpp"
+#include <cmath>
+#include <limits>
+
 #include "graspflow/types/contours.hpp"
+#include "graspflow/types/ground_truth.hpp"
 #include "graspflow/types/image.hpp"
 #include "graspflow/types/object_poses.hpp"
 #include "kernels.hpp"
@@ -22,6 +26,7 @@ class SyntheticFrames : public gf::Node {
   static gf::Contract describe() {
     gf::Contract c("Deterministic moving shapes on a gradient: a camera stand-in for demos and benchmarks");
     c.output<gf::Image>("image", "bgr8 frame");
+    c.output<gf::GroundTruth>("truth", "the drawn shapes: box and centre (pose_sensor translation = u, v, 0)");
     c.param<std::int64_t>("count", 100, "frames to produce; -1: endless").at_least(-1);
     c.param<std::int64_t>("width", 640, "pixels").range(16, 8192);
     c.param<std::int64_t>("height", 480, "pixels").range(16, 8192);
@@ -39,6 +44,22 @@ class SyntheticFrames : public gf::Node {
                                            p.get<int>("shapes"));
     img.frame_id = "synthetic_camera";
     ctx.emit("image", std::move(img));
+    gf::GroundTruth truth;
+    truth.sensor_frame = "synthetic_camera";
+    const int r = std::max(4, std::min(p.get<int>("width"), p.get<int>("height")) / 16);
+    const auto centres = gf::imgproc::synthetic_centres(static_cast<int>(i), p.get<int>("width"), p.get<int>("height"),
+                                                        p.get<int>("shapes"));
+    for (std::size_t k = 0; k < centres.size(); ++k) {
+      gf::GroundTruthObject o;
+      o.id = (k % 2 == 0 ? "circle_" : "square_") + std::to_string(k);
+      // Shapes are drawn at the integer pixel nearest the centre.
+      const cv::Point2d c(std::round(centres[k].x), std::round(centres[k].y));
+      o.pose_sensor.translation() = Eigen::Vector3d(c.x, c.y, 0);
+      o.box = cv::Rect2d(c.x - r, c.y - r, 2 * r + 1, 2 * r + 1);
+      o.visible_fraction = 1.0;
+      truth.objects.push_back(o);
+    }
+    ctx.emit("truth", std::move(truth));
   }
 };
 
@@ -135,8 +156,32 @@ class ContourMoments : public gf::Node {
   }
 };
 
+// Matches each true shape to the nearest blob and records the pixel error (the demo's accuracy).
+class BlobError : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("Distance from each ground-truth shape centre to the nearest blob centroid");
+    c.input<gf::ObjectPoses>("blobs", "image-plane blobs (contour_moments)");
+    c.input<gf::GroundTruth>("truth", "shapes with their centres (synthetic_frames)");
+    c.param<double>("match_px", 10.0, "a blob further than this from a shape counts as a miss").at_least(0);
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    const auto& blobs = ctx.in<gf::ObjectPoses>("blobs").objects;
+    const double match = ctx.params().get<double>("match_px");
+    for (const auto& o : ctx.in<gf::GroundTruth>("truth").objects) {
+      const cv::Point2d c(o.pose_sensor.translation().x(), o.pose_sensor.translation().y());
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& b : blobs) best = std::min(best, cv::norm(b.pixel - c));
+      if (best <= match) ctx.record("centroid_error_px", best);
+      ctx.record("shape_found", best <= match ? 1.0 : 0.0);
+    }
+  }
+};
+
 }  // namespace
 
 GRASPFLOW_PLUGIN("imgproc", "0.1.0", GRASPFLOW_NODE(SyntheticFrames, "synthetic_frames"),
                  GRASPFLOW_NODE(GaussianBlur, "gaussian_blur"), GRASPFLOW_NODE(CannyEdges, "canny_edges"),
-                 GRASPFLOW_NODE(FindContours, "find_contours"), GRASPFLOW_NODE(ContourMoments, "contour_moments"))
+                 GRASPFLOW_NODE(FindContours, "find_contours"), GRASPFLOW_NODE(ContourMoments, "contour_moments"),
+                 GRASPFLOW_NODE(BlobError, "blob_error"))

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# graspflow setup: installs the Debian packages it needs (when missing), builds, and runs.
+#
+#   ./setup.sh run        build (Release) and run the main job: graphs/demo.yaml with statistics
+#   ./setup.sh test       build (Release) and run every test
+#   ./setup.sh sanitize   ASan+UBSan build running every test; TSan build running the scheduler tests
+#   ./setup.sh deps       only install the packages
+#
+# Environment: BUILD_DIR (default build), JOBS (default: all cores).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")"
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git python3
+  libopencv-dev libeigen3-dev libyaml-cpp-dev libboost-dev libboost-filesystem-dev
+  nlohmann-json3-dev libspdlog-dev libcli11-dev libgtest-dev libbenchmark-dev
+  libpcl-dev libmujoco-dev libosmesa6-dev liborocos-kdl-dev
+  graphviz clang libclang-rt-14-dev
+)
+JOBS=${JOBS:-$(nproc)}
+BUILD_DIR=${BUILD_DIR:-build}
+
+install_deps() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "setup: installing ${missing[*]}"
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+# build DIR [cmake args...]
+build() {
+  local dir=$1
+  shift
+  cmake -S . -B "$dir" -G Ninja "$@" >/dev/null
+  ninja -C "$dir" -j "$JOBS"
+}
+
+case "${1:-run}" in
+  deps)
+    install_deps
+    ;;
+  run)
+    install_deps
+    build "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+    shift || true
+    exec "$BUILD_DIR/bin/graspflow" run graphs/demo.yaml --stats "$@"
+    ;;
+  test)
+    install_deps
+    build "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+    ctest --test-dir "$BUILD_DIR" -j "$JOBS" --output-on-failure
+    ;;
+  sanitize)
+    install_deps
+    build build-asan -DCMAKE_BUILD_TYPE=Debug -DGRASPFLOW_SANITIZE=address,undefined -DGRASPFLOW_BUILD_BENCHMARKS=OFF
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      ctest --test-dir build-asan -j "$JOBS" --output-on-failure -LE sdk
+    build build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRASPFLOW_SANITIZE=thread -DGRASPFLOW_BUILD_BENCHMARKS=OFF
+    TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
+      ctest --test-dir build-tsan -j "$JOBS" --output-on-failure -L scheduler
+    ;;
+  *)
+    echo "usage: $0 run|test|sanitize|deps" >&2
+    exit 2
+    ;;
+esac
