@@ -238,7 +238,7 @@ edges:
 }
 
 TEST(Scheduler, OnErrorStopNamesGraphNodeTypeAndTimestampAndStopsEveryNode) {
-  const std::string stop_file = ::testing::TempDir() + "/on_error_stop.txt";
+  const std::string stop_file = ::testing::TempDir() + "on_error_stop.txt";
   std::remove(stop_file.c_str());
   const auto r = run(R"(
 graph: failing
@@ -275,7 +275,7 @@ edges: [src.value -> f.in, f.out -> rec.in]
 }
 
 TEST(Scheduler, StartFailureStopsTheNodesAlreadyStarted) {
-  const std::string stop_file = ::testing::TempDir() + "/start_fail.txt";
+  const std::string stop_file = ::testing::TempDir() + "start_fail.txt";
   std::remove(stop_file.c_str());
   const auto r = run(R"(
 graph: no_device
@@ -306,7 +306,7 @@ edges: [src.value -> rec.in]
 }
 
 TEST(Scheduler, InterruptDrainsAndStopsCleanly) {
-  const std::string stop_file = ::testing::TempDir() + "/interrupt.txt";
+  const std::string stop_file = ::testing::TempDir() + "interrupt.txt";
   std::remove(stop_file.c_str());
   auto g = load(R"(
 graph: live
