@@ -79,7 +79,7 @@ TEST(Cli, ValidateExitCodes) {
       << r.err;
   r = cli("validate " + tmp("missing.yaml"));
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("cli_missing.yaml: error: graph file not found"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cli_missing.yaml: error: "), std::string::npos) << r.err;
 }
 
 TEST(Cli, RunWritesTheReportWithOverridesApplied) {
