@@ -13,24 +13,39 @@ const std::vector<std::string> kFrameKeys = {"parent", "child", "translation", "
 
 bool numbers(const SourceFile& f, const YAML::Node& n, std::size_t count, const std::string& what,
              std::vector<double>& out, DiagnosticSink& sink) {
+  const std::string form = what == "quaternion" ? " [x, y, z, w]" : what == "rpy" ? " [roll, pitch, yaw]" : " [x, y, z]";
   ParamSpec spec{what, ParamType::DoubleList, {}, "", {}, {}, {}};
   ParamValue v;
   std::string err;
-  if (!parse_param(spec, n, v, err) || std::get<std::vector<double>>(v).size() != count) {
-    sink.error(loc_of(f, n), "frame " + what + " must be a list of " + std::to_string(count) + " numbers");
+  int bad = -1;
+  if (!parse_param(spec, n, v, err, &bad)) {
+    sink.error(param_loc(f, n, bad), "frame '" + what + "' must be a list of " + std::to_string(count) + " numbers" + form +
+                                         (bad >= 0 ? ": " + err : std::string()));
     return false;
   }
   out = std::get<std::vector<double>>(v);
+  if (out.size() != count) {
+    sink.error(loc_of(f, n), "frame '" + what + "' must be a list of " + std::to_string(count) + " numbers" + form +
+                                 ", got " + std::to_string(out.size()));
+    return false;
+  }
   return true;
 }
 
 bool from_file(const SourceFile& f, const YAML::Node& entry, Eigen::Isometry3d& T, DiagnosticSink& sink) {
   const YAML::Node file = entry["file"];
-  const std::string key = entry["key"] && entry["key"].IsScalar() ? entry["key"].Scalar() : "T";
+  const YAML::Node key_node = entry["key"];
+  if (!file.IsScalar() || file.Scalar().empty() || (key_node && !key_node.IsScalar())) {
+    sink.error(loc_of(f, file.IsScalar() && key_node ? key_node : file),
+               "frame 'file' must be a path and 'key' the name of a 4x4 matrix in it");
+    return false;
+  }
+  const std::string key = key_node ? key_node.Scalar() : "T";
   boost::filesystem::path p(file.Scalar());
   if (p.is_relative()) p = boost::filesystem::path(f.dir) / p;
-  if (!boost::filesystem::is_regular_file(p)) {
-    sink.error(loc_of(f, file), "frame file '" + file.Scalar() + "' not found");
+  boost::system::error_code ec;
+  if (!boost::filesystem::is_regular_file(p, ec)) {
+    sink.error(loc_of(f, file), "frame file '" + file.Scalar() + "' not found (looked for " + p.lexically_normal().string() + ")");
     return false;
   }
   try {
@@ -45,7 +60,10 @@ bool from_file(const SourceFile& f, const YAML::Node& entry, Eigen::Isometry3d& 
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) T.matrix()(r, c) = m.at<double>(r, c);
     const Eigen::Matrix3d R = T.linear();
-    if ((R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3) {
+    // Written so that NaN fails too; a reflection (det -1) is orthogonal but not a pose.
+    const bool rigid = (R * R.transpose() - Eigen::Matrix3d::Identity()).norm() <= 1e-3 && R.determinant() > 0 &&
+                       T.translation().allFinite() && (T.matrix().row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() <= 1e-9;
+    if (!rigid) {
       sink.error(loc_of(f, file), "frame file '" + file.Scalar() + "': '" + key + "' is not a rigid transform");
       return false;
     }
@@ -62,17 +80,10 @@ void add_frame(const SourceFile& f, const YAML::Node& entry, FrameTree& tree, Di
     sink.error(loc_of(f, entry), "frame entry must be a map {parent, child, translation, rpy|quaternion}");
     return;
   }
-  bool ok = true;
-  for (auto it = entry.begin(); it != entry.end(); ++it) {
-    const std::string k = it->first.Scalar();
-    if (std::find(kFrameKeys.begin(), kFrameKeys.end(), k) == kFrameKeys.end()) {
-      sink.error(loc_of(f, it->first), "frame: unknown key '" + k + "'" + did_you_mean(k, kFrameKeys) + "; allowed: " +
-                                           join(kFrameKeys));
-      ok = false;
-    }
-  }
+  bool ok = check_keys(f, entry, kFrameKeys, "frame: ", sink);
   const YAML::Node parent = entry["parent"], child = entry["child"];
-  if (!parent || !child || !parent.IsScalar() || !child.IsScalar()) {
+  if (!parent || !child || !parent.IsScalar() || !child.IsScalar() || parent.Scalar().empty() ||
+      child.Scalar().empty()) {
     sink.error(loc_of(f, entry), "frame entry needs 'parent' and 'child' frame names");
     return;
   }
@@ -105,7 +116,7 @@ void add_frame(const SourceFile& f, const YAML::Node& entry, FrameTree& tree, Di
       if (numbers(f, entry["quaternion"], 4, "quaternion", v, sink)) {
         Eigen::Quaterniond q(v[3], v[0], v[1], v[2]);  // listed x, y, z, w
         if (q.norm() < 1e-9) {
-          sink.error(loc_of(f, entry["quaternion"]), "frame quaternion has zero length");
+          sink.error(loc_of(f, entry["quaternion"]), "frame 'quaternion' has zero length");
           ok = false;
         } else {
           T.linear() = q.normalized().toRotationMatrix();
@@ -119,7 +130,8 @@ void add_frame(const SourceFile& f, const YAML::Node& entry, FrameTree& tree, Di
   try {
     tree.add(parent.Scalar(), child.Scalar(), T);
   } catch (const FrameError& e) {
-    sink.error(loc_of(f, child), std::string("frame: ") + e.what());
+    const std::string why = e.what();
+    sink.error(loc_of(f, child), why.rfind("frame ", 0) == 0 ? why : "frame: " + why);
   }
 }
 

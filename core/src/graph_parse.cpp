@@ -2,7 +2,6 @@
 
 #include <boost/filesystem.hpp>
 #include <fstream>
-#include <set>
 #include <sstream>
 
 namespace graspflow::detail {
@@ -23,77 +22,156 @@ bool read_file(const std::string& path, std::string& text) {
   return true;
 }
 
+// yaml-cpp reports an unclosed '{' or '[' where it gave up, often a line or more later; this
+// finds the innermost bracket of that kind still open at `end`, so the message can name it.
+// A rough scan (quoted strings and comments skipped), good enough for a hint.
+std::string unclosed_bracket(const std::string& text, std::size_t end, char kind) {
+  struct Open {
+    char c;
+    int line, col;
+  };
+  std::vector<Open> open;
+  int line = 1, col = 0;
+  char prev = '\n';  // last non-blank character, '\n' at a line start
+  for (std::size_t i = 0; i < std::min(end, text.size()); ++i) {
+    const char c = text[i];
+    ++col;
+    if (c == '\n') {
+      ++line;
+      col = 0;
+      prev = '\n';
+      continue;
+    }
+    if (c == ' ' || c == '\t') continue;
+    if (c == '#' && (prev == '\n' || text[i - 1] == ' ' || text[i - 1] == '\t')) {
+      while (i + 1 < end && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    // A quote opens a quoted scalar only where a scalar can start.
+    if ((c == '"' || c == '\'') && std::string("\n[{,:-?").find(prev) != std::string::npos) {
+      for (++i; i < end && text[i] != c; ++i) {
+        if (c == '"' && text[i] == '\\') ++i;
+        if (i < end && text[i] == '\n') ++line, col = 0;
+        else ++col;
+      }
+      ++col;
+      prev = c;
+      continue;
+    }
+    if (c == '{' || c == '[') open.push_back({c, line, col});
+    if ((c == '}' || c == ']') && !open.empty()) open.pop_back();
+    prev = c;
+  }
+  for (auto it = open.rbegin(); it != open.rend(); ++it)
+    if (it->c == kind)
+      return std::string("; the '") + kind + "' at " + std::to_string(it->line) + ":" + std::to_string(it->col) +
+             " is never closed";
+  return {};
+}
+
+std::string yaml_error_hint(const SourceFile& file, const YAML::ParserException& e) {
+  if (e.msg.find("end of map flow") != std::string::npos)
+    return unclosed_bracket(file.text, static_cast<std::size_t>(std::max(0, e.mark.pos)), '{');
+  if (e.msg.find("end of sequence flow") != std::string::npos)
+    return unclosed_bracket(file.text, static_cast<std::size_t>(std::max(0, e.mark.pos)), '[');
+  if (e.msg == "end of map not found" || e.msg == "end of sequence not found") return " (check the indentation)";
+  return {};
+}
+
+const char* kind_of(const YAML::Node& n) {
+  if (n.IsSequence()) return "a list";
+  if (n.IsScalar()) return "a single value";
+  return "something else";
+}
+
+struct Included {
+  std::string canonical, shown;  // the file's canonical path (cycle check) and its path in messages
+};
+
 class Parser {
  public:
   Parser(RawGraph& out, DiagnosticSink& sink) : out_(out), sink_(sink) {}
 
-  // `chain` holds the canonical paths of the files including this one (include cycles).
-  void parse(std::unique_ptr<SourceFile> owned, bool is_root, std::vector<std::string> chain) {
+  // `chain` holds the files including this one, root first (include cycles).
+  void parse(std::unique_ptr<SourceFile> owned, bool is_root, std::vector<Included> chain) {
     const SourceFile& file = *owned;
     out_.files.push_back(std::move(owned));
-    YAML::Node doc;
+    std::vector<YAML::Node> docs;
     try {
-      doc = YAML::Load(file.text);
+      docs = YAML::LoadAll(file.text);
     } catch (const YAML::ParserException& e) {
-      sink_.error({file.path, e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg);
+      sink_.error({file.path, e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg + yaml_error_hint(file, e));
+      return;
+    }
+    if (docs.size() > 1) {
+      sink_.error(loc_of(file, docs[1]), "a graph file holds one YAML document; this is a second one (after '---')");
+      return;
+    }
+    const YAML::Node doc = docs.empty() ? YAML::Node() : docs.front();
+    if (doc.IsNull()) {
+      if (is_root) sink_.error({file.path, 0, 0}, "the graph file is empty: expected a map with 'nodes' and 'edges'");
+      else sink_.warning({file.path, 0, 0}, "the included file is empty");
       return;
     }
     if (!doc.IsMap()) {
-      sink_.error({file.path, 1, 1}, is_root ? "a graph file must be a YAML map with 'nodes' and 'edges'"
-                                             : "an included file must be a YAML map of nodes, edges and frames");
+      sink_.error(loc_of(file, doc), std::string(is_root ? "a graph file must be a YAML map with 'nodes' and 'edges'"
+                                                         : "an included file must be a YAML map of nodes, edges and frames") +
+                                         ", not " + kind_of(doc));
       return;
     }
     const auto& allowed = is_root ? kRootKeys : kFragmentKeys;
-    for (auto it = doc.begin(); it != doc.end(); ++it) {
-      const std::string key = it->first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      std::string msg = "unknown key '" + key + "'" + did_you_mean(key, allowed);
-      if (!is_root && (key == "graph" || key == "max_in_flight"))
-        msg = "'" + key + "' belongs in the top-level graph file, not in an included fragment";
-      else
-        msg += "; allowed: " + join(allowed);
-      sink_.error(loc_of(file, it->first), msg);
-    }
-    if (is_root) {
-      if (doc["graph"]) {
-        if (doc["graph"].IsScalar()) out_.name = doc["graph"].Scalar();
-        else sink_.error(loc_of(file, doc["graph"]), "'graph' must be the graph's name");
+    std::vector<std::string> misplaced;
+    if (!is_root) {
+      for (auto it = doc.begin(); it != doc.end(); ++it) {
+        const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+        if (key != "graph" && key != "max_in_flight") continue;
+        sink_.error(loc_of(file, it->first), "'" + key + "' belongs in the top-level graph file, not in an included fragment");
+        misplaced.push_back(key);
       }
-      if (doc["description"] && doc["description"].IsScalar()) out_.description = doc["description"].Scalar();
-      if (doc["max_in_flight"]) {
-        out_.max_in_flight = doc["max_in_flight"];
+    }
+    check_keys(file, doc, allowed, "", sink_, misplaced);
+    if (is_root) {
+      if (const YAML::Node name = field(doc, "graph", allowed)) {
+        if (name.IsScalar() && !name.Scalar().empty()) out_.name = name.Scalar();
+        else sink_.error(loc_of(file, name), "'graph' must be the graph's name");
+      }
+      if (const YAML::Node max = field(doc, "max_in_flight", allowed)) {
+        out_.max_in_flight = max;
         out_.max_in_flight_file = &file;
       }
     }
+    if (const YAML::Node d = field(doc, "description", allowed)) {
+      if (!d.IsScalar()) sink_.error(loc_of(file, d), "'description' must be text");
+      else if (is_root) out_.description = d.Scalar();
+    }
     // Includes first, so that a fragment's nodes come before the edges that use them.
-    if (YAML::Node inc = doc["include"]) {
+    if (const YAML::Node inc = field(doc, "include", allowed)) {
       if (inc.IsScalar()) include(file, inc, chain);
       else if (inc.IsSequence()) {
         for (const auto& item : inc) {
           if (item.IsScalar()) include(file, item, chain);
           else sink_.error(loc_of(file, item), "each 'include' entry must be a file path");
         }
-      } else {
+      } else if (!inc.IsNull()) {
         sink_.error(loc_of(file, inc), "'include' must be a file path or a list of paths");
       }
     }
-    if (YAML::Node nodes = doc["nodes"]) {
-      if (!nodes.IsMap()) {
-        if (!nodes.IsNull())
-          sink_.error(loc_of(file, nodes), "'nodes' must be a map of node name to {type: ..., params: ...}");
-      } else {
+    if (const YAML::Node nodes = field(doc, "nodes", allowed)) {
+      if (nodes.IsMap()) {
         for (auto it = nodes.begin(); it != nodes.end(); ++it)
-          out_.nodes.push_back({it->first.Scalar(), it->first, it->second, &file});
+          out_.nodes.push_back({it->first.IsScalar() ? it->first.Scalar() : std::string(), it->first, it->second, &file});
+      } else if (!nodes.IsNull()) {
+        sink_.error(loc_of(file, nodes), "'nodes' must be a map of node name to {type: ..., params: ...}");
       }
+      if (is_root) out_.nodes_key = nodes;
     }
-    list_of(file, doc["edges"], "edges", "edges must be a list of 'node.port -> node.port' entries", out_.edges);
-    list_of(file, doc["frames"], "frames", "frames must be a list of {parent, child, translation, rpy|quaternion}",
-            out_.frames);
+    list_of(file, field(doc, "edges", allowed), "'edges' must be a list of 'node.port -> node.port' entries", out_.edges);
+    list_of(file, field(doc, "frames", allowed),
+            "'frames' must be a list of {parent, child, translation, rpy|quaternion}", out_.frames);
   }
 
  private:
-  void list_of(const SourceFile& file, const YAML::Node& n, const char*, const char* what,
-               std::vector<RawItem>& into) {
+  void list_of(const SourceFile& file, const YAML::Node& n, const char* what, std::vector<RawItem>& into) {
     if (!n || n.IsNull()) return;
     if (!n.IsSequence()) {
       sink_.error(loc_of(file, n), what);
@@ -102,30 +180,33 @@ class Parser {
     for (const auto& item : n) into.push_back({item, &file});
   }
 
-  void include(const SourceFile& from, const YAML::Node& item, std::vector<std::string> chain) {
+  void include(const SourceFile& from, const YAML::Node& item, std::vector<Included> chain) {
     const std::string rel = item.Scalar();
     fs::path p(rel);
     if (p.is_relative()) p = fs::path(from.dir) / p;
     boost::system::error_code ec;
-    if (!fs::is_regular_file(p, ec)) {
+    if (rel.empty() || !fs::is_regular_file(p, ec)) {
       sink_.error(loc_of(from, item), "include '" + rel + "' not found (looked for " + p.lexically_normal().string() + ")");
       return;
     }
     const std::string canon = fs::canonical(p, ec).string();
-    if (std::find(chain.begin(), chain.end(), canon) != chain.end()) {
-      sink_.error(loc_of(from, item), "include cycle: '" + rel + "' is already being included");
+    // Show included files by the path the user wrote, relative to where the root file was given.
+    const std::string shown = fs::path(rel).is_absolute() ? rel : (fs::path(from.dir) / rel).lexically_normal().string();
+    auto again = std::find_if(chain.begin(), chain.end(), [&](const Included& i) { return i.canonical == canon; });
+    if (again != chain.end()) {
+      std::string cycle;
+      for (auto it = again; it != chain.end(); ++it) cycle += it->shown + " -> ";
+      sink_.error(loc_of(from, item), "include cycle: " + cycle + shown);
       return;
     }
     auto file = std::make_unique<SourceFile>();
-    // Show included files by the path the user wrote, relative to where the root file was given.
-    file->path = (fs::path(from.dir) / rel).lexically_normal().string();
-    if (fs::path(rel).is_absolute()) file->path = rel;
-    file->dir = p.parent_path().string();
+    file->path = shown;
+    file->dir = p.parent_path().lexically_normal().string();
     if (!read_file(p.string(), file->text)) {
       sink_.error(loc_of(from, item), "include '" + rel + "' cannot be read");
       return;
     }
-    chain.push_back(canon);
+    chain.push_back({canon, shown});
     parse(std::move(file), false, chain);
   }
 
@@ -141,18 +222,20 @@ void parse_graph_text(const std::string& text, const std::string& display_path, 
   file->path = display_path;
   file->dir = base_dir.empty() ? "." : base_dir;
   file->text = text;
-  std::vector<std::string> chain;
+  std::vector<Included> chain;
   boost::system::error_code ec;
   const fs::path canon = fs::weakly_canonical(fs::path(display_path), ec);
-  if (!ec) chain.push_back(canon.string());
+  if (!ec) chain.push_back({canon.string(), display_path});
   if (out.name.empty()) out.name = fs::path(display_path).stem().string();
   Parser(out, sink).parse(std::move(file), true, chain);
 }
 
 void parse_graph_file(const std::string& path, RawGraph& out, DiagnosticSink& sink) {
   std::string text;
-  if (!read_file(path, text)) {
-    sink.error({path, 0, 0}, "cannot read graph file");
+  boost::system::error_code ec;
+  if (fs::is_directory(path, ec) || !read_file(path, text)) {
+    const char* why = fs::is_directory(path, ec) ? ": it is a directory" : fs::exists(path, ec) ? "" : ": no such file";
+    sink.error({path, 0, 0}, std::string("cannot read graph file") + why);
     return;
   }
   const std::string dir = fs::path(path).parent_path().string();

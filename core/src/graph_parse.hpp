@@ -27,6 +27,7 @@ struct RawGraph {
   std::string name, description;
   std::vector<RawNode> nodes;
   std::vector<RawItem> edges, frames;
+  YAML::Node nodes_key;  // the root file's `nodes:` value (where "no nodes" points)
   YAML::Node max_in_flight;
   const SourceFile* max_in_flight_file = nullptr;
 };

@@ -1,8 +1,13 @@
 // Stage 2 of loading: check the raw graph against the registry's contracts and build the model.
-// Every problem is reported (not only the first) with the file, line and column it comes from.
-#include <boost/filesystem.hpp>
+// Every problem is reported (not only the first) with the file, line and column it comes from;
+// a problem that makes later checks meaningless (a misspelled port) silences those checks for
+// what it touches, so that one mistake gives one error.
+//
+// yaml-cpp pitfall: `node = other` on a YAML::Node that already refers to something rewrites the
+// referred node in the document, and `const` lookups of missing keys return nodes that throw when
+// used. This file therefore never assigns YAML::Node variables and checks each lookup before use.
+#include <functional>
 #include <map>
-#include <regex>
 #include <set>
 #include <tuple>
 
@@ -16,26 +21,22 @@ using namespace detail;
 namespace {
 
 const std::vector<std::string> kNodeKeys = {"type", "params", "on_error", "sync"};
-const std::vector<std::string> kEdgeKeys = {"from", "to", "queue", "policy", "back_edge"};
-const std::vector<std::string> kSyncKeys = {"policy", "tolerance_ms", "primary"};
-
-std::vector<std::string> port_names(const std::vector<PortSpec>& ports) {
-  std::vector<std::string> out;
-  for (const auto& p : ports) out.push_back(p.name);
-  return out;
-}
-
-std::string list_or_none(const std::vector<std::string>& names, const char* what) {
-  return names.empty() ? std::string("it has no ") + what : std::string(what) + ": " + join(names);
-}
+const std::string kCommandLine = "<command line>";
 
 bool types_compatible(TypeId out, TypeId in) {
   return out == in || out == TypeId::of<AnyType>() || in == TypeId::of<AnyType>();
 }
 
-// "node.port" with the column offset of each part inside the scalar.
+bool is_word_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+// Node and parameter names: letters, digits and '_', not starting with a digit.
+bool valid_name(const std::string& s) {
+  return !s.empty() && !std::isdigit(static_cast<unsigned char>(s[0])) && std::all_of(s.begin(), s.end(), is_word_char);
+}
+
+// One side of an edge, "node.port", with the column offsets of its parts inside the scalar.
 struct Endpoint {
-  std::string node, port;
+  std::string text, node, port;
   int node_offset = 0, port_offset = 0;
   bool ok = false;
 };
@@ -45,14 +46,15 @@ Endpoint split_endpoint(const std::string& text, int base) {
   std::size_t b = 0, end = text.size();
   while (b < end && std::isspace(static_cast<unsigned char>(text[b]))) ++b;
   while (end > b && std::isspace(static_cast<unsigned char>(text[end - 1]))) --end;
-  const std::string t = text.substr(b, end - b);
-  const auto dot = t.find('.');
-  if (dot == std::string::npos || dot == 0 || dot + 1 == t.size() || t.find('.', dot + 1) != std::string::npos)
-    return e;
-  e.node = t.substr(0, dot);
-  e.port = t.substr(dot + 1);
+  e.text = text.substr(b, end - b);
   e.node_offset = base + static_cast<int>(b);
-  e.port_offset = base + static_cast<int>(b + dot + 1);
+  const auto dot = e.text.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == e.text.size() || e.text.find('.', dot + 1) != std::string::npos ||
+      std::any_of(e.text.begin(), e.text.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); }))
+    return e;
+  e.node = e.text.substr(0, dot);
+  e.port = e.text.substr(dot + 1);
+  e.port_offset = e.node_offset + static_cast<int>(dot + 1);
   e.ok = true;
   return e;
 }
@@ -61,30 +63,32 @@ class Validator {
  public:
   Validator(const PluginRegistry& reg, DiagnosticSink& sink) : reg_(reg), sink_(sink) {}
 
-  std::shared_ptr<GraphModel> build(RawGraph& raw, const LoadOptions& options) {
+  std::shared_ptr<GraphModel> build(const RawGraph& raw, const LoadOptions& options) {
     auto model = std::make_shared<GraphModel>();
     model->name = raw.name;
     model->description = raw.description;
     model->file = raw.files.empty() ? std::string() : raw.files.front()->path;
-    apply_overrides(raw, options);
+    parse_overrides(options);
     nodes(raw, *model);
     edges(raw, *model);
     connectivity(*model);
     topology(*model);
-    FrameTree frames;
-    for (const auto& f : raw.frames) add_frame(*f.file, f.node, frames, sink_);
-    model->frames = frames;
+    for (const auto& f : raw.frames) add_frame(*f.file, f.node, model->frames, sink_);
     if (raw.max_in_flight_file) {
       ParamSpec spec{"max_in_flight", ParamType::Int, {}, "", 1.0, {}, {}};
       ParamValue v;
       std::string err;
       if (parse_param(spec, raw.max_in_flight, v, err))
-        model->max_in_flight = static_cast<int>(std::get<std::int64_t>(v));
+        model->max_in_flight = static_cast<int>(std::min<std::int64_t>(std::get<std::int64_t>(v), 1 << 20));
       else
-        sink_.error(loc_of(*raw.max_in_flight_file, raw.max_in_flight), "max_in_flight " + err);
+        sink_.error(loc_of(*raw.max_in_flight_file, raw.max_in_flight),
+                    "max_in_flight must be an integer >= 1, got " + shown_value(raw.max_in_flight));
     }
-    if (model->nodes.empty() && !sink_.failed())
-      sink_.error({model->file, 1, 1}, "graph '" + model->name + "' has no nodes");
+    if (model->nodes.empty() && !sink_.failed()) {
+      const bool at_key = raw.nodes_key.IsDefined() && !raw.files.empty();
+      sink_.error(at_key ? loc_of(*raw.files.front(), raw.nodes_key) : SourceLoc{model->file, 0, 0},
+                  "graph '" + model->name + "' has no nodes");
+    }
     return model;
   }
 
@@ -92,210 +96,165 @@ class Validator {
   struct Override {
     std::string node, param, value_text;
     bool used = false;
+    std::string where() const { return "--set '" + node + "." + param + "=" + value_text + "': "; }
   };
 
-  void apply_overrides(RawGraph&, const LoadOptions& options) {
-    static const std::regex re(R"(^([A-Za-z_][A-Za-z0-9_]*)\.([A-Za-z_][A-Za-z0-9_]*)=(.*)$)");
+  void parse_overrides(const LoadOptions& options) {
     for (const auto& o : options.overrides) {
-      std::smatch m;
-      if (!std::regex_match(o, m, re)) {
-        sink_.error({"<command line>", 0, 0}, "--set '" + o + "': expected NODE.PARAM=VALUE");
+      const auto eq = o.find('=');
+      const auto dot = o.substr(0, eq).find('.');
+      if (eq == std::string::npos || dot == std::string::npos || !valid_name(o.substr(0, dot)) ||
+          !valid_name(o.substr(dot + 1, eq - dot - 1))) {
+        sink_.error({kCommandLine, 0, 0}, "--set '" + o + "': expected NODE.PARAM=VALUE");
         continue;
       }
-      overrides_.push_back({m[1], m[2], m[3]});
+      overrides_.push_back({o.substr(0, dot), o.substr(dot + 1, eq - dot - 1), o.substr(eq + 1)});
     }
   }
 
   void nodes(const RawGraph& raw, GraphModel& model) {
-    static const std::regex name_re("^[A-Za-z_][A-Za-z0-9_]*$");
     std::map<std::string, SourceLoc> seen;
     for (const RawNode& rn : raw.nodes) {
-      const SourceFile& f = *rn.file;
-      const SourceLoc nloc = loc_of(f, rn.key);
-      if (!std::regex_match(rn.name, name_re)) {
+      const SourceLoc nloc = loc_of(*rn.file, rn.key);
+      bool keep = true;
+      if (!valid_name(rn.name)) {
+        // Still checked, and kept so that edges naming it do not cascade into "unknown node".
         sink_.error(nloc, "invalid node name '" + rn.name + "': use letters, digits and '_' (not starting with a digit)");
-        continue;
-      }
-      if (auto it = seen.find(rn.name); it != seen.end()) {
+      } else if (auto it = seen.find(rn.name); it != seen.end()) {
         sink_.error(nloc, "duplicate node name '" + rn.name + "' (first declared at " + loc_short(it->second) + ")");
-        continue;
+        keep = false;  // edges resolve to the first; this one's body is still checked
       }
-      seen[rn.name] = nloc;
-      node_names_.push_back(rn.name);
+      if (keep) {
+        seen[rn.name] = nloc;
+        node_names_.push_back(rn.name);
+      }
       NodeModel nm;
       nm.name = rn.name;
       nm.loc = nloc;
-      nm.base_dir = f.dir;
-      if (!rn.body.IsMap()) {
-        sink_.error(nloc, "node '" + rn.name + "': expected a map like {type: TYPE, params: {...}}");
-        model.nodes.push_back(nm);  // keep the name so that edges to it do not cascade
-        continue;
-      }
-      for (auto it = rn.body.begin(); it != rn.body.end(); ++it) {
-        const std::string k = it->first.Scalar();
-        if (std::find(kNodeKeys.begin(), kNodeKeys.end(), k) == kNodeKeys.end())
-          sink_.error(loc_of(f, it->first), "node '" + rn.name + "': unknown key '" + k + "'" + did_you_mean(k, kNodeKeys) +
-                                                "; allowed: " + join(kNodeKeys));
-      }
-      const YAML::Node type = rn.body["type"];
-      if (!type || !type.IsScalar() || type.Scalar().empty()) {
-        sink_.error(nloc, "node '" + rn.name + "' has no 'type'");
-        model.nodes.push_back(nm);
-        continue;
-      }
-      nm.type = type.Scalar();
-      nm.entry = reg_.find(nm.type);
-      if (!nm.entry) {
-        std::string hint = did_you_mean(nm.type, reg_.type_names());
-        if (hint.empty()) hint = "; 'graspflow plugins' lists the node types found";
-        sink_.error(loc_of(f, type), "node '" + rn.name + "': unknown node type '" + nm.type + "'" + hint);
-        model.nodes.push_back(nm);
-        continue;
-      }
-      const Contract& c = nm.entry->contract;
-      nm.on_error = c.on_error();
-      params(f, rn, nm);
-      on_error(f, rn, nm);
-      sync(f, rn, nm);
-      model.nodes.push_back(std::move(nm));
+      nm.base_dir = rn.file->dir;
+      node(*rn.file, rn, nm);
+      if (keep) model.nodes.push_back(std::move(nm));
     }
     for (const auto& o : overrides_)
       if (!o.used && !seen.count(o.node))
-        sink_.error({"<command line>", 0, 0}, "--set '" + o.node + "." + o.param + "=" + o.value_text + "': unknown node '" +
-                                                  o.node + "'" + did_you_mean(o.node, node_names_));
+        sink_.error({kCommandLine, 0, 0}, o.where() + "unknown node '" + o.node + "'" + did_you_mean(o.node, node_names_));
+  }
+
+  // The node's body; leaves nm.entry null when the type is unusable.
+  void node(const SourceFile& f, const RawNode& rn, NodeModel& nm) {
+    const std::string who = "node '" + rn.name + "': ";
+    if (!rn.body.IsMap()) {
+      const bool has_value = rn.body.IsDefined() && !rn.body.IsNull();
+      std::string hint;
+      if (rn.body.IsScalar() && reg_.find(rn.body.Scalar())) hint = " (write {type: " + rn.body.Scalar() + "})";
+      sink_.error(has_value ? loc_of(f, rn.body) : nm.loc,
+                  who + "expected a map like {type: TYPE, params: {...}}, got " + shown_value(rn.body) + hint);
+      return;
+    }
+    check_keys(f, rn.body, kNodeKeys, who, sink_);
+    const YAML::Node type = field(rn.body, "type", kNodeKeys);
+    if (!type) {
+      sink_.error(nm.loc, "node '" + rn.name + "' has no 'type'");
+      return;
+    }
+    if (!type.IsScalar() || type.Scalar().empty()) {
+      sink_.error(loc_of(f, type), who + "'type' must be a node type name, got " + shown_value(type));
+      return;
+    }
+    nm.type = type.Scalar();
+    nm.entry = reg_.find(nm.type);
+    if (!nm.entry) {
+      std::string hint = did_you_mean(nm.type, reg_.type_names());
+      if (hint.empty()) hint = "; 'graspflow plugins' lists the node types found";
+      sink_.error(loc_of(f, type), who + "unknown node type '" + nm.type + "'" + hint);
+      return;
+    }
+    nm.on_error = nm.contract().on_error();
+    params(f, rn, nm);
+    parse_on_error(f, field(rn.body, "on_error", kNodeKeys), who, nm, sink_);
+    parse_sync(f, field(rn.body, "sync", kNodeKeys), who, nm, sink_);
   }
 
   void params(const SourceFile& f, const RawNode& rn, NodeModel& nm) {
-    const Contract& c = nm.entry->contract;
+    const Contract& c = nm.contract();
+    const std::string who = "node '" + rn.name + "': ";
     std::vector<std::string> names;
     for (const auto& p : c.params()) names.push_back(p.name);
     std::map<std::string, ParamValue> values;
+    std::set<std::string> given;  // set (even if wrongly) or misspelled: never "required ... is not set"
     auto unknown = [&](const std::string& k) {
-      std::string hint = did_you_mean(k, names);
-      if (hint.empty()) hint = " (" + list_or_none(names, "parameters") + ")";
-      return "node '" + rn.name + "': unknown parameter '" + k + "' for type '" + nm.type + "'" + hint;
+      const std::string best = closest_match(k, names);
+      if (!best.empty()) given.insert(best);
+      const std::string hint = best.empty() ? " (" + list_or_none(names, "parameters") + ")" : " (did you mean '" + best + "'?)";
+      return who + "unknown parameter '" + k + "' for type '" + nm.type + "'" + hint;
     };
-    const YAML::Node p = rn.body["params"];
+    const YAML::Node p = field(rn.body, "params", kNodeKeys);
     if (p && !p.IsNull() && !p.IsMap()) {
-      sink_.error(loc_of(f, p), "node '" + rn.name + "': 'params' must be a map of parameter name to value");
+      sink_.error(loc_of(f, p), who + "'params' must be a map of parameter name to value, got " + shown_value(p));
+      given.insert(names.begin(), names.end());
     } else if (p && p.IsMap()) {
-      std::set<std::string> given;
+      std::set<std::string> seen_keys;
       for (auto it = p.begin(); it != p.end(); ++it) {
-        const std::string k = it->first.Scalar();
+        const std::string k = it->first.IsScalar() ? it->first.Scalar() : std::string();
         const ParamSpec* spec = c.find_param(k);
         if (!spec) {
           sink_.error(loc_of(f, it->first), unknown(k));
           continue;
         }
-        if (!given.insert(k).second) {
-          sink_.error(loc_of(f, it->first), "node '" + rn.name + "': parameter '" + k + "' is set twice");
+        if (!seen_keys.insert(k).second) {
+          sink_.error(loc_of(f, it->first), who + "parameter '" + k + "' is set twice");
           continue;
         }
+        given.insert(k);
         ParamValue v;
         std::string err;
-        if (parse_param(*spec, it->second, v, err)) values[k] = std::move(v);
-        else sink_.error(loc_of(f, it->second), "node '" + rn.name + "': parameter '" + k + "' " + err);
+        int bad = -1;
+        if (parse_param(*spec, it->second, v, err, &bad)) values[k] = std::move(v);
+        else sink_.error(param_loc(f, it->second, bad), who + "parameter '" + k + "' " + err);
       }
     }
     for (auto& o : overrides_) {
       if (o.node != rn.name) continue;
       o.used = true;
-      const std::string where = "--set '" + o.node + "." + o.param + "=" + o.value_text + "'";
       const ParamSpec* spec = c.find_param(o.param);
       if (!spec) {
-        sink_.error({"<command line>", 0, 0}, where + ": " + unknown(o.param));
+        sink_.error({kCommandLine, 0, 0}, o.where() + unknown(o.param));
         continue;
       }
-      YAML::Node value;
+      given.insert(o.param);
+      YAML::Node loaded;
       try {
-        value = YAML::Load(o.value_text);
+        loaded = YAML::Load(o.value_text);
       } catch (const YAML::Exception& e) {
-        sink_.error({"<command line>", 0, 0}, where + ": malformed value: " + e.msg);
+        sink_.error({kCommandLine, 0, 0}, o.where() + "malformed value: " + e.msg);
         continue;
       }
-      if (spec->type == ParamType::String && !value.IsScalar()) value = YAML::Node(o.value_text);
+      // A string parameter takes the text as written, even when it would parse as a list or map.
+      const YAML::Node value = spec->type == ParamType::String && !loaded.IsScalar() ? YAML::Node(o.value_text) : loaded;
       ParamValue v;
       std::string err;
       if (parse_param(*spec, value, v, err)) values[o.param] = std::move(v);
-      else sink_.error({"<command line>", 0, 0}, where + ": parameter '" + o.param + "' " + err);
+      else sink_.error({kCommandLine, 0, 0}, o.where() + who + "parameter '" + o.param + "' " + err);
     }
     for (const auto& spec : c.params()) {
       if (values.count(spec.name)) continue;
       if (spec.default_value) values[spec.name] = *spec.default_value;
-      else sink_.error(nm.loc, "node '" + rn.name + "': required parameter '" + spec.name + "' (" + to_string(spec.type) +
-                                   ") is not set");
+      else if (!given.count(spec.name))
+        sink_.error(nm.loc, who + "required parameter '" + spec.name + "' (" + to_string(spec.type) + ") is not set");
     }
     nm.params = Params(std::move(values));
-  }
-
-  void on_error(const SourceFile& f, const RawNode& rn, NodeModel& nm) {
-    const YAML::Node n = rn.body["on_error"];
-    if (!n) return;
-    const std::string v = n.IsScalar() ? n.Scalar() : std::string();
-    if (v == "stop") nm.on_error = OnError::Stop;
-    else if (v == "skip") nm.on_error = OnError::Skip;
-    else
-      sink_.error(loc_of(f, n), "node '" + rn.name + "': on_error must be 'stop' or 'skip', got '" + v + "'" +
-                                    did_you_mean(v, {"stop", "skip"}));
-  }
-
-  void sync(const SourceFile& f, const RawNode& rn, NodeModel& nm) {
-    const YAML::Node n = rn.body["sync"];
-    if (!n) return;
-    const std::string who = "node '" + rn.name + "': ";
-    // Fresh handles, never reassigned: assigning to a yaml-cpp Node writes through to the node it refers to.
-    const YAML::Node policy = n.IsMap() ? n["policy"] : n;
-    const YAML::Node tol = n.IsMap() ? n["tolerance_ms"] : YAML::Node();
-    const YAML::Node primary = n.IsMap() ? n["primary"] : YAML::Node();
-    if (n.IsMap()) {
-      for (auto it = n.begin(); it != n.end(); ++it) {
-        const std::string k = it->first.Scalar();
-        if (std::find(kSyncKeys.begin(), kSyncKeys.end(), k) == kSyncKeys.end())
-          sink_.error(loc_of(f, it->first), who + "unknown sync key '" + k + "'" + did_you_mean(k, kSyncKeys) +
-                                                "; allowed: " + join(kSyncKeys));
-      }
-      if (!policy) {
-        sink_.error(loc_of(f, n), who + "sync needs a 'policy' (exact, nearest or latest)");
-        return;
-      }
-    }
-    const std::vector<std::string> policies = {"exact", "nearest", "latest"};
-    const std::string p = policy.IsScalar() ? policy.Scalar() : std::string();
-    if (p == "exact") nm.sync = SyncPolicy::Exact;
-    else if (p == "nearest") nm.sync = SyncPolicy::Nearest;
-    else if (p == "latest") nm.sync = SyncPolicy::Latest;
-    else {
-      sink_.error(loc_of(f, policy), who + "unknown sync policy '" + p + "'" + did_you_mean(p, policies) +
-                                         "; use exact, nearest or latest");
-      return;
-    }
-    if (nm.sync == SyncPolicy::Nearest) {
-      ParamSpec spec{"tolerance_ms", ParamType::Double, {}, "", 0.0, {}, {}};
-      ParamValue v;
-      std::string err;
-      if (!tol) sink_.error(loc_of(f, n), who + "sync 'nearest' needs tolerance_ms (the largest time difference to accept)");
-      else if (!parse_param(spec, tol, v, err) || std::get<double>(v) <= 0)
-        sink_.error(loc_of(f, tol), who + "sync tolerance_ms must be a number > 0");
-      else nm.tolerance_ns = static_cast<Timestamp>(std::get<double>(v) * 1e6);
-    } else if (tol) {
-      sink_.error(loc_of(f, tol), who + "tolerance_ms only applies to sync 'nearest'");
-    }
-    if (primary) {
-      const auto names = port_names(nm.entry->contract.inputs());
-      auto it = std::find(names.begin(), names.end(), primary.Scalar());
-      if (it == names.end())
-        sink_.error(loc_of(f, primary), who + "sync primary '" + primary.Scalar() + "' is not an input (" +
-                                            list_or_none(names, "inputs") + ")");
-      else nm.primary_input = static_cast<int>(it - names.begin());
-    }
   }
 
   // Resolves one side of an edge; reports unknown nodes and ports at their columns.
   bool endpoint(const SourceFile& f, const YAML::Node& scalar, const Endpoint& e, bool output,
                 const std::string& edge_text, GraphModel& model, int& node, int& port) {
     const std::string who = "edge '" + edge_text + "': ";
+    auto& named = output ? named_outputs_ : named_inputs_;
+    auto& loose = output ? loose_outputs_ : loose_inputs_;
     auto it = std::find_if(model.nodes.begin(), model.nodes.end(), [&](const NodeModel& n) { return n.name == e.node; });
     if (it == model.nodes.end()) {
+      const std::string best = closest_match(e.node, node_names_);
+      if (!best.empty()) named.insert({best, e.port});  // what the user most likely meant
       sink_.error(loc_of(f, scalar, e.node_offset), who + "unknown node '" + e.node + "'" + did_you_mean(e.node, node_names_));
       return false;
     }
@@ -306,6 +265,8 @@ class Validator {
     auto p = std::find(names.begin(), names.end(), e.port);
     if (p == names.end()) {
       const std::string best = closest_match(e.port, names);
+      if (best.empty()) loose.insert(e.node);  // cannot tell which port was meant
+      else named.insert({e.node, best});
       sink_.error(loc_of(f, scalar, e.port_offset),
                   who + "node '" + e.node + "' (type '" + it->type + "') has no " + (output ? "output" : "input") + " '" +
                       e.port + "' (" + (best.empty() ? "" : "did you mean '" + best + "'? ") +
@@ -316,54 +277,76 @@ class Validator {
     return true;
   }
 
+  // Every "name.port" in a malformed edge counts as connected: the edge's own error says enough.
+  void mention(const std::string& text) {
+    for (std::size_t i = 0; i < text.size();) {
+      if (!is_word_char(text[i])) {
+        ++i;
+        continue;
+      }
+      std::size_t j = i;
+      while (j < text.size() && (is_word_char(text[j]) || text[j] == '.')) ++j;
+      const Endpoint e = split_endpoint(text.substr(i, j - i), 0);
+      if (e.ok) {
+        named_inputs_.insert({e.node, e.port});
+        named_outputs_.insert({e.node, e.port});
+      }
+      i = j;
+    }
+  }
+
   void edges(const RawGraph& raw, GraphModel& model) {
-    std::map<std::pair<int, int>, const EdgeModel*> inputs_taken;
+    std::map<std::pair<int, int>, std::size_t> inputs_taken;  // -> index in `out`
     std::vector<EdgeModel> out;
-    out.reserve(raw.edges.size());
     for (const RawItem& item : raw.edges) {
       const SourceFile& f = *item.file;
       const YAML::Node& n = item.node;
       EdgeModel em;
       em.loc = loc_of(f, n);
-      YAML::Node from_n, to_n;
+      const bool is_map = n.IsMap();
+      const YAML::Node from_n = is_map ? field(n, "from", kEdgeKeys) : n;
+      const YAML::Node to_n = is_map ? field(n, "to", kEdgeKeys) : n;
       Endpoint from, to;
+      bool keep = true;
       if (n.IsScalar()) {
         const std::string& s = n.Scalar();
         em.text = s;
         const auto arrow = s.find("->");
-        if (arrow != std::string::npos) {
-          from = split_endpoint(s.substr(0, arrow), 0);
-          to = split_endpoint(s.substr(arrow + 2), static_cast<int>(arrow + 2));
-        }
-        if (!from.ok || !to.ok) {
+        if (arrow == std::string::npos) {
           sink_.error(em.loc, "edge '" + s + "' is malformed: expected 'node.port -> node.port'");
+          mention(s);
           continue;
         }
-        from_n = to_n = n;
-      } else if (n.IsMap()) {
-        bool bad = false;
-        for (auto it = n.begin(); it != n.end(); ++it) {
-          const std::string k = it->first.Scalar();
-          if (std::find(kEdgeKeys.begin(), kEdgeKeys.end(), k) == kEdgeKeys.end()) {
-            sink_.error(loc_of(f, it->first), "edge: unknown key '" + k + "'" + did_you_mean(k, kEdgeKeys) + "; allowed: " +
-                                                  join(kEdgeKeys));
-            bad = true;
-          }
+        from = split_endpoint(s.substr(0, arrow), 0);
+        to = split_endpoint(s.substr(arrow + 2), static_cast<int>(arrow + 2));
+        for (const Endpoint* e : {&from, &to})
+          if (!e->ok)
+            sink_.error(loc_of(f, n, e->node_offset), "edge '" + s + "': expected 'node.port' " +
+                                                          (e == &from ? "before" : "after") + " '->', got '" + e->text + "'");
+        if (!from.ok || !to.ok) {
+          mention(s);
+          continue;
         }
-        from_n = n["from"];
-        to_n = n["to"];
+      } else if (is_map) {
+        keep = check_keys(f, n, kEdgeKeys, "edge: ", sink_);
         if (!from_n || !to_n || !from_n.IsScalar() || !to_n.IsScalar()) {
           sink_.error(em.loc, "edge needs 'from: node.port' and 'to: node.port'");
+          for (const YAML::Node* side : {&from_n, &to_n})
+            if (side->IsDefined() && side->IsScalar()) mention(side->Scalar());
           continue;
         }
         em.text = from_n.Scalar() + " -> " + to_n.Scalar();
         from = split_endpoint(from_n.Scalar(), 0);
         to = split_endpoint(to_n.Scalar(), 0);
+        for (const Endpoint* e : {&from, &to})
+          if (!e->ok)
+            sink_.error(loc_of(f, e == &from ? from_n : to_n), "edge '" + em.text + "': '" + (e == &from ? "from" : "to") +
+                                                                   "' must be 'node.port', got '" + e->text + "'");
         if (!from.ok || !to.ok) {
-          sink_.error(loc_of(f, from.ok ? to_n : from_n), "edge '" + em.text + "': expected 'node.port'");
+          mention(em.text);
           continue;
         }
-        if (!edge_options(f, n, em) || bad) continue;
+        keep = parse_edge_options(f, n, em, sink_) && keep;  // its endpoints are still checked below
       } else {
         sink_.error(em.loc, "edge must be 'node.port -> node.port' or a map {from, to, queue, policy, back_edge}");
         continue;
@@ -372,7 +355,7 @@ class Validator {
       named_outputs_.insert({from.node, from.port});  // even if this edge is invalid: no cascade of "not connected"
       const bool ok_from = endpoint(f, from_n, from, true, em.text, model, em.from, em.from_port);
       const bool ok_to = endpoint(f, to_n, to, false, em.text, model, em.to, em.to_port);
-      if (!ok_from || !ok_to) continue;
+      if (!ok_from || !ok_to || !keep) continue;
       const PortSpec& op = model.nodes[em.from].contract().outputs()[em.from_port];
       const PortSpec& ip = model.nodes[em.to].contract().inputs()[em.to_port];
       if (!types_compatible(op.type, ip.type)) {
@@ -380,79 +363,43 @@ class Validator {
                                 op.type.name() + " but input '" + to.node + "." + to.port + "' is " + ip.type.name());
         continue;
       }
-      auto key = std::make_pair(em.to, em.to_port);
+      const auto key = std::make_pair(em.to, em.to_port);
       if (auto it = inputs_taken.find(key); it != inputs_taken.end()) {
+        const EdgeModel& first = out[it->second];
         sink_.error(em.loc, "edge '" + em.text + "': input '" + to.node + "." + to.port + "' is already connected by '" +
-                                it->second->text + "' (" + loc_short(it->second->loc) + ")");
+                                first.text + "' (" + loc_short(first.loc) + ")");
         continue;
       }
+      inputs_taken[key] = out.size();
       out.push_back(em);
-      inputs_taken[key] = &out.back();
     }
     model.edges = std::move(out);
-  }
-
-  bool edge_options(const SourceFile& f, const YAML::Node& n, EdgeModel& em) {
-    bool ok = true;
-    const std::string who = "edge '" + em.text + "': ";
-    if (YAML::Node q = n["queue"]) {
-      ParamSpec spec{"queue", ParamType::Int, {}, "", 1.0, 1e6, {}};
-      ParamValue v;
-      std::string err;
-      if (parse_param(spec, q, v, err)) em.capacity = static_cast<std::size_t>(std::get<std::int64_t>(v));
-      else {
-        sink_.error(loc_of(f, q), who + "queue must be an integer >= 1, got '" + (q.IsScalar() ? q.Scalar() : "?") + "'");
-        ok = false;
-      }
-    }
-    if (YAML::Node p = n["policy"]) {
-      const std::string v = p.IsScalar() ? p.Scalar() : std::string();
-      if (v == "block") em.policy = QueuePolicy::Block;
-      else if (v == "latest") em.policy = QueuePolicy::Latest;
-      else {
-        sink_.error(loc_of(f, p), who + "unknown queue policy '" + v + "'" + did_you_mean(v, {"block", "latest"}) +
-                                      "; use 'block' or 'latest'");
-        ok = false;
-      }
-    }
-    if (YAML::Node b = n["back_edge"]) {
-      ParamSpec spec{"back_edge", ParamType::Bool, {}, "", {}, {}, {}};
-      ParamValue v;
-      std::string err;
-      if (parse_param(spec, b, v, err)) em.back_edge = std::get<bool>(v);
-      else {
-        sink_.error(loc_of(f, b), who + "back_edge must be true or false");
-        ok = false;
-      }
-    }
-    return ok;
   }
 
   void connectivity(GraphModel& model) {
     for (std::size_t i = 0; i < model.nodes.size(); ++i) {
       const NodeModel& nm = model.nodes[i];
       if (!nm.entry) continue;
-      const auto& ins = nm.contract().inputs();
-      for (std::size_t p = 0; p < ins.size(); ++p) {
-        const bool connected = std::any_of(model.edges.begin(), model.edges.end(), [&](const EdgeModel& e) {
-          return e.to == static_cast<int>(i) && e.to_port == static_cast<int>(p);
+      auto connected = [&](bool output, std::size_t p) {
+        return std::any_of(model.edges.begin(), model.edges.end(), [&](const EdgeModel& e) {
+          return output ? e.from == static_cast<int>(i) && e.from_port == static_cast<int>(p)
+                        : e.to == static_cast<int>(i) && e.to_port == static_cast<int>(p);
         });
-        if (!connected && !ins[p].optional && !named_inputs_.count({nm.name, ins[p].name}))
+      };
+      const auto& ins = nm.contract().inputs();
+      for (std::size_t p = 0; p < ins.size() && !loose_inputs_.count(nm.name); ++p)
+        if (!ins[p].optional && !connected(false, p) && !named_inputs_.count({nm.name, ins[p].name}))
           sink_.error(nm.loc, "node '" + nm.name + "': required input '" + ins[p].name + "' (" + ins[p].type.name() +
                                   ") is not connected");
-      }
       const auto& outs = nm.contract().outputs();
-      for (std::size_t p = 0; p < outs.size(); ++p) {
-        const bool connected = std::any_of(model.edges.begin(), model.edges.end(), [&](const EdgeModel& e) {
-          return e.from == static_cast<int>(i) && e.from_port == static_cast<int>(p);
-        });
-        if (!connected && !named_outputs_.count({nm.name, outs[p].name})) sink_.warning(nm.loc, "node '" + nm.name + "': output '" + outs[p].name + "' is not connected");
-      }
+      for (std::size_t p = 0; p < outs.size() && !loose_outputs_.count(nm.name); ++p)
+        if (!connected(true, p) && !named_outputs_.count({nm.name, outs[p].name}))
+          sink_.warning(nm.loc, "node '" + nm.name + "': output '" + outs[p].name + "' is not connected");
     }
   }
 
-  // Kahn's algorithm over forward edges; what is left lies on or behind a cycle, which is
-  // then traced by DFS and printed.
+  // Kahn's algorithm over forward edges gives the order; when nodes are left over, a DFS prints
+  // every cycle it closes (each DFS back-edge is one cycle), so that all of them get fixed at once.
   void topology(GraphModel& model) {
     const int n = static_cast<int>(model.nodes.size());
     std::vector<std::vector<int>> succ(n);
@@ -462,30 +409,30 @@ class Validator {
       succ[e.from].push_back(e.to);
       ++indeg[e.to];
     }
-    std::vector<int> order, ready;
+    std::vector<int> order, ready, left = indeg;
     for (int i = 0; i < n; ++i)
-      if (indeg[i] == 0) ready.push_back(i);
+      if (left[i] == 0) ready.push_back(i);
     while (!ready.empty()) {
       std::sort(ready.begin(), ready.end(), std::greater<int>());  // declaration order among ties
       const int u = ready.back();
       ready.pop_back();
       order.push_back(u);
       for (int v : succ[u])
-        if (--indeg[v] == 0) ready.push_back(v);
+        if (--left[v] == 0) ready.push_back(v);
     }
     if (static_cast<int>(order.size()) == n) {
       model.topo_order = order;
       return;
     }
-    std::vector<int> state(n, 0), stack;
-    std::function<bool(int)> dfs = [&](int u) -> bool {
+    std::vector<int> state(n, 0), stack;  // 0 unseen, 1 on the DFS stack, 2 done
+    std::function<void(int)> dfs = [&](int u) {
       state[u] = 1;
       stack.push_back(u);
       for (int v : succ[u]) {
         if (state[v] == 1) {
-          auto start = std::find(stack.begin(), stack.end(), v);
           std::vector<std::string> names;
-          for (auto it = start; it != stack.end(); ++it) names.push_back(model.nodes[*it].name);
+          for (auto it = std::find(stack.begin(), stack.end(), v); it != stack.end(); ++it)
+            names.push_back(model.nodes[*it].name);
           names.push_back(model.nodes[v].name);
           const EdgeModel* closing = nullptr;
           for (const auto& e : model.edges)
@@ -493,26 +440,29 @@ class Validator {
           sink_.error(closing ? closing->loc : model.nodes[v].loc,
                       "cycle without a back edge: " + join(names, " -> ") +
                           " (mark the edge that carries a value to the next frame with 'back_edge: true')");
-          return true;
+        } else if (state[v] == 0) {
+          dfs(v);
         }
-        if (state[v] == 0 && dfs(v)) return true;
       }
       stack.pop_back();
       state[u] = 2;
-      return false;
     };
     for (int i = 0; i < n; ++i)
-      if (indeg[i] > 0 && state[i] == 0 && dfs(i)) break;
+      if (left[i] > 0 && state[i] == 0) dfs(i);
   }
 
   const PluginRegistry& reg_;
   DiagnosticSink& sink_;
   std::vector<Override> overrides_;
   std::vector<std::string> node_names_;
+  // Ports that an edge names (even an invalid one), and nodes with an edge to a port that does
+  // not exist: neither gets a "not connected" diagnostic on top of the edge's own error.
   std::set<std::pair<std::string, std::string>> named_inputs_, named_outputs_;
+  std::set<std::string> loose_inputs_, loose_outputs_;
 };
 
-LoadedGraph finish(RawGraph& raw, DiagnosticSink& sink, const PluginRegistry& registry, const LoadOptions& options) {
+LoadedGraph finish(const RawGraph& raw, DiagnosticSink& sink, const PluginRegistry& registry,
+                   const LoadOptions& options) {
   LoadedGraph out;
   std::shared_ptr<GraphModel> model;
   if (!raw.files.empty()) model = Validator(registry, sink).build(raw, options);
@@ -530,21 +480,36 @@ LoadedGraph finish(RawGraph& raw, DiagnosticSink& sink, const PluginRegistry& re
   return out;
 }
 
+// Loading never throws: a YAML or internal exception that escapes the checks above is a loader
+// bug, reported as a diagnostic (the fuzzer treats "internal error" as a crash).
+template <class Parse>
+LoadedGraph load(const std::string& shown, Parse parse, const PluginRegistry& registry, const LoadOptions& options) {
+  RawGraph raw;
+  DiagnosticSink sink;
+  try {
+    parse(raw, sink);
+    return finish(raw, sink, registry, options);
+  } catch (const std::exception& e) {
+    Diagnostic d;
+    d.loc.file = shown;
+    d.message = std::string("internal error: ") + e.what();
+    LoadedGraph out;
+    out.diagnostics = sink.list;
+    out.diagnostics.push_back(d);
+    return out;
+  }
+}
+
 }  // namespace
 
 LoadedGraph load_graph_file(const std::string& path, const PluginRegistry& registry, const LoadOptions& options) {
-  RawGraph raw;
-  DiagnosticSink sink;
-  parse_graph_file(path, raw, sink);
-  return finish(raw, sink, registry, options);
+  return load(path, [&](RawGraph& raw, DiagnosticSink& sink) { parse_graph_file(path, raw, sink); }, registry, options);
 }
 
 LoadedGraph load_graph_text(const std::string& yaml, const std::string& display_name, const PluginRegistry& registry,
                             const LoadOptions& options, const std::string& base_dir) {
-  RawGraph raw;
-  DiagnosticSink sink;
-  parse_graph_text(yaml, display_name, base_dir, raw, sink);
-  return finish(raw, sink, registry, options);
+  return load(display_name, [&](RawGraph& raw, DiagnosticSink& sink) { parse_graph_text(yaml, display_name, base_dir, raw, sink); },
+              registry, options);
 }
 
 }  // namespace graspflow

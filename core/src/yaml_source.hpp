@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,6 +61,57 @@ inline std::string join(const std::vector<std::string>& items, const std::string
 
 inline std::string loc_short(const SourceLoc& loc) {
   return loc.file + ":" + std::to_string(loc.line) + ":" + std::to_string(loc.col);
+}
+
+inline bool contains(const std::vector<std::string>& items, const std::string& item) {
+  return std::find(items.begin(), items.end(), item) != items.end();
+}
+
+// Reports keys of `map` that are not in `allowed` (with a did-you-mean) and keys given twice:
+// yaml-cpp accepts duplicate keys and `map[key]` silently returns the first one, so a second
+// `edges:` section would otherwise vanish without a word. `who` prefixes each message
+// ("node 'cam': ", "edge: "); keys in `reported` had their own message already.
+// Returns false when something was reported.
+inline bool check_keys(const SourceFile& file, const YAML::Node& map, const std::vector<std::string>& allowed,
+                       const std::string& who, DiagnosticSink& sink, const std::vector<std::string>& reported = {}) {
+  bool ok = true;
+  std::vector<std::pair<std::string, SourceLoc>> seen;
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+    const SourceLoc loc = loc_of(file, it->first);
+    if (contains(reported, key)) {
+      ok = false;
+      continue;
+    }
+    if (!contains(allowed, key)) {
+      sink.error(loc, who + "unknown key '" + key + "'" + did_you_mean(key, allowed) + "; allowed: " + join(allowed));
+      ok = false;
+      continue;
+    }
+    auto first = std::find_if(seen.begin(), seen.end(), [&](const auto& s) { return s.first == key; });
+    if (first != seen.end()) {
+      sink.error(loc, who + "key '" + key + "' is given twice (first at " + loc_short(first->second) + ")");
+      ok = false;
+      continue;
+    }
+    seen.push_back({key, loc});
+  }
+  return ok;
+}
+
+// The value under `key`; when `key` is absent, the value under a misspelling of it that
+// check_keys() reported with a did-you-mean. Validation then goes on as if the user had typed the
+// key right, so one typo ('edgse:') gives one error rather than a cascade of "not connected".
+// Returns an undefined node when neither exists. `map` must be a map.
+inline YAML::Node field(const YAML::Node& map, const std::string& key, const std::vector<std::string>& allowed) {
+  const YAML::Node value = map[key];
+  if (value) return value;
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    if (!it->first.IsScalar()) continue;
+    const std::string& k = it->first.Scalar();
+    if (!contains(allowed, k) && closest_match(k, allowed) == key) return it->second;
+  }
+  return value;
 }
 
 }  // namespace graspflow::detail
