@@ -1,0 +1,7 @@
+# expect: <command line>: error: --set 'sorce.count=5': unknown node 'sorce' (did you mean 'src'?)
+# set: sorce.count=5
+nodes:
+  src: {type: counter}
+  sink: {type: record}
+edges:
+  - src.value -> sink.in

@@ -1,0 +1,6 @@
+# expect: FILE:3:24: error: node 'src': unknown key 'parms' (did you mean 'params'?); allowed: type, params, on_error, sync
+nodes:
+  src: {type: counter, parms: {count: 3}}
+  sink: {type: record}
+edges:
+  - src.value -> sink.in

@@ -1,0 +1,9 @@
+# expect: FILE:8:1: error: a graph file holds one YAML document; this is a second one (after '---')
+nodes:
+  src: {type: counter}
+  sink: {type: record}
+edges:
+  - src.value -> sink.in
+---
+nodes:
+  other: {type: counter}

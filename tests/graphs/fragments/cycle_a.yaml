@@ -1,0 +1,2 @@
+# Part of an include cycle (tests/graphs/broken/include_cycle.yaml): a -> b -> a.
+include: cycle_b.yaml
