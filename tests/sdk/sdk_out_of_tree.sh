@@ -55,6 +55,12 @@ for f in include/graspflow/node.hpp include/graspflow/plugin.hpp include/graspfl
   "$libdir/cmake/graspflow/graspflowTargets.cmake" "$libdir/cmake/graspflow/GraspflowPlugin.cmake"; do
   [ -e "$prefix/$f" ] || fail "the install lacks $f"
 done
+# Every in-tree plugin is installed where the installed core looks; test plugins are not.
+for built in "$build_dir/$libdir/graspflow/plugins"/libgraspflow_*.so; do
+  [ -e "$built" ] || continue
+  [ -f "$prefix/$libdir/graspflow/plugins/${built##*/}" ] ||
+    fail "plugin ${built##*/} was built but not installed into $libdir/graspflow/plugins"
+done
 if ls "$prefix/$libdir/graspflow/plugins"/libgraspflow_test_nodes.so >/dev/null 2>&1; then
   fail "test plugins must not be installed, but $libdir/graspflow/plugins holds libgraspflow_test_nodes.so"
 fi
