@@ -1,0 +1,32 @@
+# sim: MuJoCo cells with headless (OSMesa) rendering; sensors that emit ground truth.
+# Debian: libmujoco-dev (MuJoCo 2.2), libosmesa6-dev, libpcl-dev (PointCloud type).
+find_package(mujoco REQUIRED)
+find_package(PCL REQUIRED COMPONENTS common)
+find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+
+# World, renderer, ground truth and sensor models: a static library, so later plugins (arms) and
+# the tests use the same code as the nodes.
+add_library(graspflow_sim_world STATIC src/world.cpp src/render.cpp src/ground_truth.cpp src/tof_model.cpp)
+target_include_directories(graspflow_sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${OSMESA_INCLUDE_DIR})
+target_include_directories(graspflow_sim_world SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_link_libraries(graspflow_sim_world PUBLIC graspflow_sdk mujoco::mujoco ${OSMESA_LIBRARY} opencv_imgproc ${PCL_COMMON_LIBRARIES})
+set_target_properties(graspflow_sim_world PROPERTIES CXX_VISIBILITY_PRESET hidden)
+graspflow_warnings(graspflow_sim_world)
+
+graspflow_add_plugin(sim SOURCES src/plugin.cpp src/sensor_node.cpp src/cameras.cpp src/tof.cpp src/grasp_outcome.cpp
+                     LIBS graspflow_sim_world)
+
+if(GRASPFLOW_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
+  add_subdirectory(tests)
+endif()
+
+# Regenerates the committed procedural textures (not part of the default build).
+add_executable(graspflow_sim_make_textures EXCLUDE_FROM_ALL tools/make_textures.cpp)
+target_link_libraries(graspflow_sim_make_textures PRIVATE opencv_imgproc opencv_imgcodecs)
+
+# Labelled data sets (images, depth, JSON ground truth, YOLO labels) rendered by the camera nodes.
+add_executable(graspflow_sim_dataset tools/sim_dataset.cpp)
+target_link_libraries(graspflow_sim_dataset PRIVATE graspflow_core CLI11::CLI11 nlohmann_json::nlohmann_json opencv_imgcodecs)
+add_dependencies(graspflow_sim_dataset graspflow_sim)
+graspflow_warnings(graspflow_sim_dataset)

@@ -1,0 +1,180 @@
+// sim_rgbd_camera, sim_mono_camera, sim_stereo_camera.
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
+#include "graspflow/types/image.hpp"
+#include "nodes.hpp"
+
+namespace graspflow::sim {
+
+namespace {
+
+void declare_outputs(Contract& c) {
+  c.output<GroundTruth>("ground_truth", "objects: poses (world and optical frame), sizes, boxes, masks");
+  c.output<Eigen::Isometry3d>("sensor_pose", "world_T_optical of the sensor at this frame");
+}
+
+RenderRequest request_for(const SensorNode& node, const Eigen::Isometry3d& pose, int w, int h, double fovy) {
+  RenderRequest r;
+  r.world_T_optical = pose;
+  r.width = w;
+  r.height = h;
+  r.fovy_deg = fovy;
+  r.segmentation = true;
+  return r;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- sim_rgbd_camera
+Contract RgbdCamera::describe() {
+  Contract c("Simulated RGB-D camera (Kinect v2 defaults): colour, metric depth and ground truth of a MuJoCo scene");
+  c.output<Image>("rgb", "bgr8 image with its CameraModel");
+  c.output<DepthImage>("depth", "CV_32F depth along the optical axis, metres; NaN outside [min_range, max_range]");
+  declare_outputs(c);
+  declare_common(c, 640, 480, 30.0, "kinect");
+  c.param<double>("noise", 0.0, "depth noise, 1 sigma in metres (Kinect v2: about 0.0015 at 1 m)").at_least(0);
+  c.param<double>("rgb_noise", 0.0, "colour noise, 1 sigma in grey levels").at_least(0);
+  c.param<double>("min_range", 0.5, "nearest valid depth, m (Kinect v2 datasheet: 0.5)").at_least(0);
+  c.param<double>("max_range", 4.5, "farthest valid depth, m (Kinect v2 datasheet: 4.5)").at_least(0);
+  c.param<bool>("visibility", true, "compute each object's visible fraction (one extra render per object in view)");
+  return c;
+}
+
+void RgbdCamera::start(NodeContext& ctx) {
+  const auto w = int(ctx.params().get<std::int64_t>("width")), h = int(ctx.params().get<std::int64_t>("height"));
+  start_sensor(ctx, w, h);
+}
+
+void RgbdCamera::process(NodeContext& ctx) {
+  if (!begin_frame(ctx)) return;
+  const Params& p = ctx.params();
+  const Eigen::Isometry3d pose = sensor_pose();
+  const RenderRequest req = request_for(*this, pose, width(), height(), fovy_deg());
+  RenderOutput out;
+  renderer_->render(data_.get(), req, out);
+  const CameraModel cam = camera_model_from_fovy(width(), height(), fovy_deg());
+  GroundTruth gt = ground_truth(req, out, cam, p.get<bool>("visibility"));
+
+  auto rng = frame_rng(ctx);
+  add_image_noise(out.bgr, p.get<double>("rgb_noise"), rng);
+  const double sigma = p.get<double>("noise"), lo = p.get<double>("min_range"), hi = p.get<double>("max_range");
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int y = 0; y < out.depth.rows; ++y) {
+    auto* d = out.depth.ptr<float>(y);
+    for (int x = 0; x < out.depth.cols; ++x) {
+      if (!(d[x] >= lo && d[x] <= hi)) d[x] = std::numeric_limits<float>::quiet_NaN();
+      else if (sigma > 0) d[x] = float(d[x] + sigma * normal(rng));
+    }
+  }
+  ctx.emit("rgb", Image{out.bgr, "bgr8", frame_id(), cam});
+  ctx.emit("depth", DepthImage{out.depth, frame_id(), cam});
+  ctx.emit("ground_truth", std::move(gt));
+  ctx.emit("sensor_pose", pose);
+}
+
+// ---------------------------------------------------------------- sim_mono_camera
+Contract MonoCamera::describe() {
+  Contract c("Simulated monocular camera at a model camera or mounted on a body (eye-in-hand), with ground truth");
+  c.output<Image>("image", "mono8 or bgr8 image with its CameraModel");
+  declare_outputs(c);
+  declare_common(c, 640, 480, 30.0, "camera");
+  c.param<std::string>("encoding", "mono8", "output encoding").one_of({"mono8", "bgr8"});
+  c.param<double>("noise", 0.0, "image noise, 1 sigma in grey levels").at_least(0);
+  c.param<bool>("visibility", true, "compute each object's visible fraction (one extra render per object in view)");
+  return c;
+}
+
+void MonoCamera::start(NodeContext& ctx) {
+  start_sensor(ctx, int(ctx.params().get<std::int64_t>("width")), int(ctx.params().get<std::int64_t>("height")));
+}
+
+void MonoCamera::process(NodeContext& ctx) {
+  if (!begin_frame(ctx)) return;
+  const Params& p = ctx.params();
+  const Eigen::Isometry3d pose = sensor_pose();
+  RenderRequest req = request_for(*this, pose, width(), height(), fovy_deg());
+  req.depth = false;
+  RenderOutput out;
+  renderer_->render(data_.get(), req, out);
+  const CameraModel cam = camera_model_from_fovy(width(), height(), fovy_deg());
+  GroundTruth gt = ground_truth(req, out, cam, p.get<bool>("visibility"));
+  cv::Mat image = out.bgr;
+  const std::string encoding = p.get<std::string>("encoding");
+  if (encoding == "mono8") cv::cvtColor(out.bgr, image, cv::COLOR_BGR2GRAY);
+  auto rng = frame_rng(ctx);
+  add_image_noise(image, p.get<double>("noise"), rng);
+  ctx.emit("image", Image{image, encoding, frame_id(), cam});
+  ctx.emit("ground_truth", std::move(gt));
+  ctx.emit("sensor_pose", pose);
+}
+
+// ---------------------------------------------------------------- sim_stereo_camera
+Contract StereoCamera::describe() {
+  Contract c("Simulated rectified stereo pair (Triclops-like 320x240 mono8) with true disparity and ground truth");
+  c.output<Image>("left", "left rectified mono8 image (reference view)");
+  c.output<Image>("right", "right rectified mono8 image, `baseline` along the left optical x axis");
+  c.output<Disparity>("disparity", "true disparity of the left view, f B / Z pixels; NaN where nothing was hit");
+  declare_outputs(c);
+  declare_common(c, 320, 240, 4.0, "stereo");
+  c.param<double>("baseline", 0.10, "distance between the two optical centres, m").range(1e-4, 10);
+  c.param<std::int64_t>("supersample", 3, "sub-pixels per pixel side, area-averaged: sensor-like sub-pixel edges").range(1, 8);
+  c.param<double>("noise", 0.0, "image noise, 1 sigma in grey levels, independent per view").at_least(0);
+  c.param<bool>("visibility", true, "compute each object's visible fraction (one extra render per object in view)");
+  return c;
+}
+
+void StereoCamera::start(NodeContext& ctx) {
+  const int s = int(ctx.params().get<std::int64_t>("supersample"));
+  start_sensor(ctx, s * int(ctx.params().get<std::int64_t>("width")), s * int(ctx.params().get<std::int64_t>("height")));
+}
+
+void StereoCamera::process(NodeContext& ctx) {
+  if (!begin_frame(ctx)) return;
+  const Params& p = ctx.params();
+  const double baseline = p.get<double>("baseline");
+  const Eigen::Isometry3d left_pose = sensor_pose();
+  const Eigen::Isometry3d right_pose = left_pose * Eigen::Translation3d(baseline, 0, 0);
+  const CameraModel cam = camera_model_from_fovy(width(), height(), fovy_deg());
+
+  // Each view is rendered at s x the resolution and area-averaged, as a sensor integrates light
+  // over its pixel: edges land at sub-pixel positions, which a disparity matcher relies on.
+  const int s = int(p.get<std::int64_t>("supersample"));
+  auto grey_view = [&](const Eigen::Isometry3d& pose) {
+    RenderRequest req = request_for(*this, pose, s * width(), s * height(), fovy_deg());
+    req.depth = req.segmentation = false;
+    RenderOutput out;
+    renderer_->render(data_.get(), req, out);
+    cv::Mat grey, small;
+    cv::cvtColor(out.bgr, grey, cv::COLOR_BGR2GRAY);
+    if (s == 1) return grey;
+    cv::resize(grey, small, cv::Size(width(), height()), 0, 0, cv::INTER_AREA);
+    return small;
+  };
+  cv::Mat right_grey = grey_view(right_pose), left_grey = grey_view(left_pose);
+  // Depth and segmentation of the left view at pixel centres, rendered last: the ground truth's
+  // unoccluded renders reuse the scene of the last render.
+  RenderRequest left_req = request_for(*this, left_pose, width(), height(), fovy_deg());
+  left_req.color = false;
+  RenderOutput left;
+  renderer_->render(data_.get(), left_req, left);
+  GroundTruth gt = ground_truth(left_req, left, cam, p.get<bool>("visibility"));
+
+  auto rng = frame_rng(ctx);
+  add_image_noise(left_grey, p.get<double>("noise"), rng);
+  add_image_noise(right_grey, p.get<double>("noise"), rng);
+  Disparity disparity;
+  disparity.focal_px = cam.fx;
+  disparity.baseline_m = baseline;
+  disparity.frame_id = frame_id();
+  disparity.camera = cam;
+  disparity.disparity = cam.fx * baseline / left.depth;  // NaN depth stays NaN
+  ctx.emit("left", Image{left_grey, "mono8", frame_id(), cam});
+  ctx.emit("right", Image{right_grey, "mono8", frame_id() + "_right", cam});
+  ctx.emit("disparity", std::move(disparity));
+  ctx.emit("ground_truth", std::move(gt));
+  ctx.emit("sensor_pose", left_pose);
+}
+
+}  // namespace graspflow::sim

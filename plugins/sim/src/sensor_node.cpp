@@ -1,0 +1,171 @@
+#include "sensor_node.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <opencv2/core.hpp>
+
+namespace graspflow::sim {
+
+namespace {
+
+std::string join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
+  return out.empty() ? "(none)" : out;
+}
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+}  // namespace
+
+void SensorNode::declare_common(Contract& c, int width, int height, double fps, const std::string& camera) {
+  c.required_param<std::string>("scene", "MJCF scene file (relative to the graph file)");
+  c.param<std::string>("camera", camera, "model camera the sensor is mounted at (its optical frame)");
+  c.param<std::string>("body", "", "mount on this body instead of a camera (eye-in-hand); needs fovy");
+  c.param<std::vector<double>>("offset", std::vector<double>{0, 0, 0, 0, 0, 0},
+                               "sensor pose in the mount's frame: x y z (m) roll pitch yaw (deg, XYZ fixed axes)");
+  c.param<std::int64_t>("width", width, "image width, pixels").range(1, 8192);
+  c.param<std::int64_t>("height", height, "image height, pixels").range(1, 8192);
+  c.param<double>("fovy", 0.0, "vertical field of view, degrees; 0: the model camera's fovy").range(0, 179);
+  c.param<double>("fps", fps, "frame rate; frame i is stamped i / fps seconds of simulation time").range(1e-3, 1e4);
+  c.param<std::int64_t>("count", -1, "frames to produce; -1: until the graph stops").at_least(-1);
+  c.param<std::int64_t>("seed", 0, "seed of the sensor noise and of the world randomisation").at_least(0);
+  c.param<double>("pose_jitter", 0.0, "world randomisation: +- metres added to free objects' x and y").at_least(0);
+  c.param<double>("yaw_jitter", 0.0, "world randomisation: +- degrees of free objects' rotation about z").range(0, 180);
+  c.param<double>("light_jitter", 0.0, "world randomisation: lights' diffuse intensity scaled by 1 +- this").range(0, 1);
+  c.param<std::string>("frame_id", "", "optical frame name of the outputs; empty: <node>_optical");
+}
+
+void SensorNode::fail(const NodeContext& ctx, const std::string& param, const std::string& message) const {
+  throw SimError("node '" + ctx.node_name() + "' (" + type_ + "): parameter '" + param + "': " + message);
+}
+
+void SensorNode::start_sensor(NodeContext& ctx, int render_w, int render_h) {
+  const Params& p = ctx.params();
+  const std::string scene = ctx.resolve_path(p.get<std::string>("scene"));
+  if (!std::filesystem::is_regular_file(scene)) fail(ctx, "scene", "file '" + scene + "' does not exist");
+  WorldOptions options;
+  options.seed = std::uint64_t(p.get<std::int64_t>("seed"));
+  options.pose_jitter_m = p.get<double>("pose_jitter");
+  options.yaw_jitter_deg = p.get<double>("yaw_jitter");
+  options.light_jitter = p.get<double>("light_jitter");
+  if (!options.randomised()) options.seed = 0;  // the seed then only drives sensor noise
+  try {
+    world_ = World::acquire(ctx.graph_name() + "@" + std::to_string(reinterpret_cast<std::uintptr_t>(&ctx.frames())),
+                            scene, options);
+  } catch (const SimError& e) {
+    fail(ctx, "scene", e.what());
+  }
+
+  const std::string camera = p.get<std::string>("camera"), body = p.get<std::string>("body");
+  fovy_deg_ = p.get<double>("fovy");
+  if (!body.empty()) {
+    body_ = world_->body_id(body);
+    if (body_ < 0) {
+      const auto bodies = world_->names(mjOBJ_BODY);
+      const std::string hint = closest_name(body, bodies);
+      fail(ctx, "body", "no body '" + body + "' in '" + scene + "'" +
+                            (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; bodies: " + join(bodies));
+    }
+    if (fovy_deg_ <= 0) fail(ctx, "fovy", "a sensor mounted on a body needs its field of view (fovy > 0)");
+  } else {
+    camera_ = world_->camera_id(camera);
+    if (camera_ < 0) {
+      const auto cameras = world_->names(mjOBJ_CAMERA);
+      const std::string hint = closest_name(camera, cameras);
+      fail(ctx, "camera", "no camera '" + camera + "' in '" + scene + "'" +
+                              (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; cameras: " + join(cameras));
+    }
+    if (fovy_deg_ <= 0) fovy_deg_ = world_->camera_fovy_deg(camera_);
+  }
+  const auto off = p.get<std::vector<double>>("offset");
+  if (off.size() != 6) fail(ctx, "offset", "expected 6 numbers [x, y, z, roll, pitch, yaw], got " + std::to_string(off.size()));
+  const double deg = M_PI / 180.0;
+  offset_ = Eigen::Isometry3d::Identity();
+  offset_.translation() = Eigen::Vector3d(off[0], off[1], off[2]);
+  offset_.linear() = (Eigen::AngleAxisd(off[5] * deg, Eigen::Vector3d::UnitZ()) *
+                      Eigen::AngleAxisd(off[4] * deg, Eigen::Vector3d::UnitY()) *
+                      Eigen::AngleAxisd(off[3] * deg, Eigen::Vector3d::UnitX()))
+                         .toRotationMatrix();
+
+  width_ = int(p.get<std::int64_t>("width"));
+  height_ = int(p.get<std::int64_t>("height"));
+  period_ns_ = std::llround(1e9 / p.get<double>("fps"));
+  frame_id_ = p.get<std::string>("frame_id");
+  if (frame_id_.empty()) frame_id_ = ctx.node_name() + "_optical";
+  data_ = world_->make_data();
+  try {
+    renderer_ = std::make_unique<Renderer>(*world_, render_w, render_h);
+  } catch (const SimError& e) {
+    throw SimError("node '" + ctx.node_name() + "' (" + type_ + "): " + e.what());
+  }
+}
+
+bool SensorNode::begin_frame(NodeContext& ctx) {
+  const std::int64_t count = ctx.params().get<std::int64_t>("count");
+  if (count >= 0 && ctx.invocation() >= count) {
+    ctx.close();
+    return false;
+  }
+  const std::int64_t t = ctx.invocation() * period_ns_;
+  ctx.set_timestamp(t);
+  world_->state_at(t, data_.get());
+  return true;
+}
+
+Eigen::Isometry3d SensorNode::sensor_pose() const {
+  const Eigen::Isometry3d mount =
+      body_ >= 0 ? world_->body_pose(data_.get(), body_) : world_->camera_optical_pose(data_.get(), camera_);
+  return mount * offset_;
+}
+
+std::mt19937_64 SensorNode::frame_rng(const NodeContext& ctx) const {
+  const auto seed = std::uint64_t(ctx.params().get<std::int64_t>("seed"));
+  const std::uint64_t name = fnv1a(ctx.node_name());
+  std::seed_seq seq{std::uint32_t(seed), std::uint32_t(seed >> 32), std::uint32_t(name), std::uint32_t(name >> 32),
+                    std::uint32_t(ctx.invocation())};
+  return std::mt19937_64(seq);
+}
+
+GroundTruth SensorNode::ground_truth(const RenderRequest& request, const RenderOutput& out, const CameraModel& camera,
+                                     bool visibility) const {
+  GroundTruthInput in;
+  in.world = world_.get();
+  in.data = data_.get();
+  in.world_T_sensor = request.world_T_optical;
+  in.camera = camera;
+  in.segment = out.segment;
+  in.sensor_frame = frame_id_;
+  std::vector<int> unoccluded;
+  if (visibility) {
+    const auto visible = objects_in_view(*world_, data_.get(), request.world_T_optical, camera);
+    std::vector<std::vector<int>> sets;
+    for (int i : visible) sets.push_back(world_->objects()[std::size_t(i)].geoms);
+    const auto counts = renderer_->unoccluded_pixels(request, sets);
+    unoccluded.assign(world_->objects().size(), 0);
+    for (std::size_t k = 0; k < visible.size(); ++k) unoccluded[std::size_t(visible[k])] = counts[k];
+    in.unoccluded = &unoccluded;
+  }
+  return compute_ground_truth(in);
+}
+
+void SensorNode::stop(NodeContext&) {
+  renderer_.reset();
+  data_.reset();
+  world_.reset();
+}
+
+void add_image_noise(cv::Mat& image, double sigma, std::mt19937_64& rng) {
+  if (sigma <= 0) return;
+  std::normal_distribution<double> n(0.0, sigma);
+  for (int y = 0; y < image.rows; ++y) {
+    auto* row = image.ptr<unsigned char>(y);
+    for (int x = 0; x < image.cols * image.channels(); ++x) row[x] = cv::saturate_cast<unsigned char>(row[x] + n(rng));
+  }
+}
+
+}  // namespace graspflow::sim

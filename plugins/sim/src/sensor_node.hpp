@@ -1,0 +1,68 @@
+// Shared part of the simulated sensor nodes: the scene and mount parameters, the shared World, the
+// sensor's clock (timestamps = simulation time), the per-frame noise generator and ground truth.
+#pragma once
+
+#include <memory>
+#include <random>
+#include <string>
+
+#include "graspflow/node.hpp"
+#include "graspflow/types/ground_truth.hpp"
+#include "ground_truth.hpp"
+#include "render.hpp"
+#include "world.hpp"
+
+namespace graspflow::sim {
+
+class SensorNode : public Node {
+ public:
+  void stop(NodeContext& ctx) override;
+
+ protected:
+  explicit SensorNode(std::string type) : type_(std::move(type)) {}
+
+  // Parameters every sim sensor has: scene, mount (camera or body + offset), size, fovy, fps,
+  // count, seed, world randomisation, frame_id.
+  static void declare_common(Contract& c, int width, int height, double fps, const std::string& camera);
+
+  // Loads/joins the world, resolves the mount and creates a renderer of render_w x render_h.
+  void start_sensor(NodeContext& ctx, int render_w, int render_h);
+  // Closes the source after `count` frames (returns false); else stamps the frame with the
+  // simulation time of this invocation and brings the render copy of the state to that time.
+  bool begin_frame(NodeContext& ctx);
+
+  // A thrown error that names the node, its type and the parameter.
+  [[noreturn]] void fail(const NodeContext& ctx, const std::string& param, const std::string& message) const;
+
+  // world_T_optical of the sensor in the current state (after begin_frame).
+  Eigen::Isometry3d sensor_pose() const;
+  double fovy_deg() const { return fovy_deg_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  const std::string& frame_id() const { return frame_id_; }
+  // Noise generator of this frame: a function of (seed, node name, invocation) only, so the same
+  // seed gives the same frames whatever the thread interleaving.
+  std::mt19937_64 frame_rng(const NodeContext& ctx) const;
+
+  // Ground truth for a view rendered with segmentation just before (same request).
+  GroundTruth ground_truth(const RenderRequest& request, const RenderOutput& out, const CameraModel& camera,
+                           bool visibility) const;
+
+  std::string type_;
+  std::shared_ptr<World> world_;
+  DataPtr data_;
+  std::unique_ptr<Renderer> renderer_;
+
+ private:
+  int camera_ = -1, body_ = -1;
+  Eigen::Isometry3d offset_ = Eigen::Isometry3d::Identity();
+  double fovy_deg_ = 45;
+  int width_ = 0, height_ = 0;
+  std::int64_t period_ns_ = 0;
+  std::string frame_id_;
+};
+
+// Adds zero-mean Gaussian noise of `sigma` grey levels to an 8-bit image.
+void add_image_noise(cv::Mat& image, double sigma, std::mt19937_64& rng);
+
+}  // namespace graspflow::sim

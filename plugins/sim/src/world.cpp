@@ -1,0 +1,303 @@
+#include "world.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <sstream>
+
+namespace graspflow::sim {
+
+namespace {
+
+constexpr std::size_t kHistorySteps = 4096;  // 8 s at the scenes' 2 ms step: covers any sensor lag
+
+[[noreturn]] void throw_mujoco_error(const char* message) {
+  // MuJoCo's default handler calls exit(); a graph must fail with a message instead. MuJoCo's C
+  // code is compiled with unwind tables on this platform, so the exception can pass through it.
+  throw SimError(std::string("MuJoCo error: ") + message);
+}
+
+Eigen::Isometry3d pose_from(const mjtNum* pos, const mjtNum* mat) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(pos[0], pos[1], pos[2]);
+  T.linear() = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(mat);
+  return T;
+}
+
+// Half extents of a geom in its own frame (planes and height fields are scenery: none).
+bool geom_half_extents(const mjModel* m, int g, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
+  const mjtNum* s = m->geom_size + 3 * g;
+  switch (m->geom_type[g]) {
+    case mjGEOM_BOX:
+    case mjGEOM_ELLIPSOID: hi = Eigen::Vector3d(s[0], s[1], s[2]); break;
+    case mjGEOM_SPHERE: hi = Eigen::Vector3d::Constant(s[0]); break;
+    case mjGEOM_CAPSULE: hi = Eigen::Vector3d(s[0], s[0], s[1] + s[0]); break;
+    case mjGEOM_CYLINDER: hi = Eigen::Vector3d(s[0], s[0], s[1]); break;
+    case mjGEOM_MESH: {
+      const int mesh = m->geom_dataid[g];
+      const float* v = m->mesh_vert + 3 * m->mesh_vertadr[mesh];
+      lo = Eigen::Vector3d::Constant(1e9);
+      hi = Eigen::Vector3d::Constant(-1e9);
+      for (int i = 0; i < m->mesh_vertnum[mesh]; ++i)
+        for (int k = 0; k < 3; ++k) {
+          lo[k] = std::min(lo[k], double(v[3 * i + k]));
+          hi[k] = std::max(hi[k], double(v[3 * i + k]));
+        }
+      return true;
+    }
+    default: return false;
+  }
+  lo = -hi;
+  return true;
+}
+
+}  // namespace
+
+void install_error_handler() {
+  static std::once_flag once;
+  std::call_once(once, [] { mju_user_error = throw_mujoco_error; });
+}
+
+std::string WorldOptions::str() const {
+  std::ostringstream s;
+  s << "seed " << seed << ", pose_jitter " << pose_jitter_m << " m, yaw_jitter " << yaw_jitter_deg
+    << " deg, light_jitter " << light_jitter;
+  return s.str();
+}
+
+World::World(const std::string& scene_file, const WorldOptions& options)
+    : scene_file_(scene_file), options_(options) {
+  install_error_handler();
+  if (!std::filesystem::is_regular_file(scene_file))
+    throw SimError("scene file '" + scene_file + "' does not exist");
+  char error[1000] = "";
+  model_ = mj_loadXML(scene_file.c_str(), nullptr, error, sizeof(error));
+  if (!model_) throw SimError("cannot load scene '" + scene_file + "': " + error);
+  // Segmentation masks need exact per-pixel ids: multisampling would blend them at edges.
+  model_->vis.quality.offsamples = 0;
+  data_ = mj_makeData(model_);
+  find_objects();
+  read_waypoints();
+  randomise();
+  apply_waypoints(0);
+  mj_forward(model_, data_);
+  record_state();
+}
+
+World::~World() {
+  if (data_) mj_deleteData(data_);
+  if (model_) mj_deleteModel(model_);
+}
+
+std::shared_ptr<World> World::acquire(const std::string& scope, const std::string& scene_file,
+                                      const WorldOptions& options) {
+  static std::mutex registry_mutex;
+  static std::map<std::pair<std::string, std::string>, std::weak_ptr<World>> registry;
+  std::error_code ec;
+  auto canonical = std::filesystem::weakly_canonical(scene_file, ec);
+  const std::string key_path = ec ? scene_file : canonical.string();
+  std::lock_guard<std::mutex> lock(registry_mutex);
+  auto& slot = registry[{scope, key_path}];
+  if (auto world = slot.lock()) {
+    if (!(world->options() == options))
+      throw SimError("scene '" + scene_file + "' is already in use in this graph with randomisation (" +
+                     world->options().str() + "), not (" + options.str() +
+                     "): give every sim node of one scene the same seed and jitter parameters");
+    return world;
+  }
+  auto world = std::make_shared<World>(scene_file, options);
+  slot = world;
+  return world;
+}
+
+DataPtr World::make_data() const { return DataPtr(mj_makeData(model_)); }
+
+std::vector<std::string> World::names(mjtObj type) const {
+  int n = 0;
+  switch (type) {
+    case mjOBJ_CAMERA: n = model_->ncam; break;
+    case mjOBJ_BODY: n = model_->nbody; break;
+    case mjOBJ_GEOM: n = model_->ngeom; break;
+    default: break;
+  }
+  std::vector<std::string> out;
+  for (int i = 0; i < n; ++i)
+    if (const char* name = mj_id2name(model_, type, i)) out.emplace_back(name);
+  return out;
+}
+
+void World::find_objects() {
+  mj_forward(model_, data_);  // geom poses relative to their object bodies come from a forward pass
+  geom_object_.assign(model_->ngeom, -1);
+  for (int b = 1; b < model_->nbody; ++b) {
+    const char* name = mj_id2name(model_, mjOBJ_BODY, b);
+    if (!name || std::string(name).rfind("obj_", 0) != 0) continue;
+    SimObject obj;
+    obj.id = std::string(name).substr(4);
+    obj.body = b;
+    const Eigen::Isometry3d body_T_world = body_pose(data_, b).inverse();
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
+    for (int g = 0; g < model_->ngeom; ++g) {
+      int owner = model_->geom_bodyid[g];
+      while (owner > 0 && owner != b) owner = model_->body_parentid[owner];
+      if (owner != b) continue;
+      obj.geoms.push_back(g);
+      Eigen::Vector3d glo, ghi;
+      if (!geom_half_extents(model_, g, glo, ghi)) continue;
+      const Eigen::Isometry3d body_T_geom =
+          body_T_world * pose_from(data_->geom_xpos + 3 * g, data_->geom_xmat + 9 * g);
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d corner(c & 1 ? ghi.x() : glo.x(), c & 2 ? ghi.y() : glo.y(), c & 4 ? ghi.z() : glo.z());
+        const Eigen::Vector3d p = body_T_geom * corner;
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+    }
+    if (hi.x() >= lo.x()) {
+      obj.size = hi - lo;
+      obj.center = 0.5 * (hi + lo);
+    }
+    for (int g : obj.geoms) geom_object_[g] = static_cast<int>(objects_.size());
+    objects_.push_back(std::move(obj));
+  }
+}
+
+void World::read_waypoints() {
+  for (int i = 0; i < model_->nnumeric; ++i) {
+    const char* name = mj_id2name(model_, mjOBJ_NUMERIC, i);
+    if (!name || std::string(name).rfind("waypoints:", 0) != 0) continue;
+    const std::string body = std::string(name).substr(10);
+    const int b = body_id(body);
+    if (b < 0 || model_->body_mocapid[b] < 0)
+      throw SimError("scene '" + scene_file_ + "': numeric '" + name + "' names '" + body +
+                     "', which is not a mocap body");
+    const int n = model_->numeric_size[i];
+    if (n < 4 || n % 4 != 0)
+      throw SimError("scene '" + scene_file_ + "': numeric '" + name + "' must hold t x y z quadruples");
+    Waypoints w;
+    w.mocap = model_->body_mocapid[b];
+    const mjtNum* v = model_->numeric_data + model_->numeric_adr[i];
+    for (int k = 0; k < n; k += 4) {
+      w.t.push_back(v[k]);
+      w.p.emplace_back(v[k + 1], v[k + 2], v[k + 3]);
+    }
+    waypoints_.push_back(std::move(w));
+  }
+}
+
+void World::apply_waypoints(double time) {
+  for (const auto& w : waypoints_) {
+    // Piecewise-linear in time, held at the ends: a slow, repeatable "hand" motion.
+    Eigen::Vector3d p = w.p.back();
+    if (time <= w.t.front()) {
+      p = w.p.front();
+    } else {
+      for (std::size_t k = 1; k < w.t.size(); ++k)
+        if (time < w.t[k]) {
+          const double a = (time - w.t[k - 1]) / std::max(1e-12, w.t[k] - w.t[k - 1]);
+          p = (1 - a) * w.p[k - 1] + a * w.p[k];
+          break;
+        }
+    }
+    for (int k = 0; k < 3; ++k) data_->mocap_pos[3 * w.mocap + k] = p[k];
+  }
+}
+
+void World::randomise() {
+  if (!options_.randomised()) return;
+  std::mt19937_64 rng(options_.seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (const auto& obj : objects_) {
+    const int j = model_->body_jntadr[obj.body];
+    if (j < 0 || model_->jnt_type[j] != mjJNT_FREE) continue;
+    mjtNum* q = data_->qpos + model_->jnt_qposadr[j];
+    q[0] += options_.pose_jitter_m * unit(rng);
+    q[1] += options_.pose_jitter_m * unit(rng);
+    const double yaw = options_.yaw_jitter_deg * M_PI / 180.0 * unit(rng);
+    const Eigen::Quaterniond rotated =
+        Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::Quaterniond(q[3], q[4], q[5], q[6]);
+    q[3] = rotated.w(), q[4] = rotated.x(), q[5] = rotated.y(), q[6] = rotated.z();
+  }
+  for (int l = 0; l < model_->nlight; ++l) {
+    const double s = 1.0 + options_.light_jitter * unit(rng);
+    for (int k = 0; k < 3; ++k) model_->light_diffuse[3 * l + k] = float(model_->light_diffuse[3 * l + k] * s);
+  }
+}
+
+void World::record_state() {
+  State s;
+  s.step = step_;
+  s.qpos.assign(data_->qpos, data_->qpos + model_->nq);
+  s.mocap_pos.assign(data_->mocap_pos, data_->mocap_pos + 3 * model_->nmocap);
+  s.mocap_quat.assign(data_->mocap_quat, data_->mocap_quat + 4 * model_->nmocap);
+  history_.push_back(std::move(s));
+  while (history_.size() > kHistorySteps) history_.pop_front();
+}
+
+void World::step_to(std::int64_t step) {
+  while (step_ < step) {
+    apply_waypoints(step_ * timestep());
+    mj_step(model_, data_);
+    ++step_;
+    apply_waypoints(step_ * timestep());
+    record_state();
+  }
+}
+
+const World::State& World::state_of(std::int64_t step) const {
+  if (step <= history_.front().step) return history_.front();
+  if (step >= history_.back().step) return history_.back();
+  return history_[static_cast<std::size_t>(step - history_.front().step)];
+}
+
+void World::state_at(std::int64_t t_ns, mjData* out) {
+  const auto step = static_cast<std::int64_t>(std::llround(double(t_ns) * 1e-9 / timestep()));
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (step > step_) step_to(step);
+    const State& s = state_of(step);
+    std::copy(s.qpos.begin(), s.qpos.end(), out->qpos);
+    std::copy(s.mocap_pos.begin(), s.mocap_pos.end(), out->mocap_pos);
+    std::copy(s.mocap_quat.begin(), s.mocap_quat.end(), out->mocap_quat);
+    out->time = double(s.step) * timestep();
+  }
+  // Positions only (no dynamics): what the renderer and the ground truth need.
+  mj_kinematics(model_, out);
+  mj_comPos(model_, out);
+  mj_camlight(model_, out);
+}
+
+Eigen::Isometry3d World::body_pose(const mjData* d, int body) const {
+  return pose_from(d->xpos + 3 * body, d->xmat + 9 * body);
+}
+
+Eigen::Isometry3d World::camera_optical_pose(const mjData* d, int camera) const {
+  Eigen::Isometry3d T = pose_from(d->cam_xpos + 3 * camera, d->cam_xmat + 9 * camera);
+  T.linear() = T.linear() * Eigen::Vector3d(1, -1, -1).asDiagonal();
+  return T;
+}
+
+std::string closest_name(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(3, word.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    std::vector<std::size_t> row(c.size() + 1);
+    for (std::size_t j = 0; j <= c.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= word.size(); ++i) {
+      std::size_t diag = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= c.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (word[i - 1] == c[j - 1] ? 0 : 1)});
+        diag = up;
+      }
+    }
+    if (row[c.size()] < best_d) best_d = row[c.size()], best = c;
+  }
+  return best;
+}
+
+}  // namespace graspflow::sim

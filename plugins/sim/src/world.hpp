@@ -1,0 +1,143 @@
+// World: one MuJoCo model + data per scene file per graph, shared by every sim node of that graph,
+// with one physics clock. Simulation time is the packet timestamp (ns): a sensor asking for time t
+// advances the physics to t (if no other node did already) and renders the state at t.
+//
+// Part of the plugin-internal static library graspflow_sim_world, so later plugins (arms) and tests
+// reuse the same world, renderer and ground-truth code.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace graspflow::sim {
+
+class SimError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Seeded randomisation of the initial state (same seed -> same world -> same frames).
+struct WorldOptions {
+  std::uint64_t seed = 0;
+  double pose_jitter_m = 0;     // uniform +-jitter added to x and y of every free object
+  double yaw_jitter_deg = 0;    // uniform +-jitter of every free object's rotation about world z
+  double light_jitter = 0;      // relative: each light's diffuse colour scaled by U(1-j, 1+j)
+  bool operator==(const WorldOptions& o) const {
+    return seed == o.seed && pose_jitter_m == o.pose_jitter_m && yaw_jitter_deg == o.yaw_jitter_deg &&
+           light_jitter == o.light_jitter;
+  }
+  bool randomised() const { return pose_jitter_m > 0 || yaw_jitter_deg > 0 || light_jitter > 0; }
+  std::string str() const;
+};
+
+// An object ground truth is reported for: a body whose name starts with "obj_" (id = the rest).
+struct SimObject {
+  std::string id;
+  int body = -1;
+  std::vector<int> geoms;          // geoms of the body and of its descendants
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();    // bounding-box extents in the body frame
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // bounding-box centre in the body frame
+};
+
+// mjData with RAII, for the per-node render copies of the state.
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+
+class World {
+ public:
+  // Loads and compiles the MJCF file; throws SimError with MuJoCo's message.
+  World(const std::string& scene_file, const WorldOptions& options = {});
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // The world of `scene_file` within `scope` (the graph run), created on first use. Every node of
+  // one graph gets the same instance; it is destroyed with its last user. Throws SimError when
+  // two nodes ask for the same scene with different randomisation options.
+  static std::shared_ptr<World> acquire(const std::string& scope, const std::string& scene_file,
+                                        const WorldOptions& options);
+
+  const mjModel* model() const { return model_; }
+  const std::string& scene_file() const { return scene_file_; }
+  const WorldOptions& options() const { return options_; }
+  double timestep() const { return model_->opt.timestep; }
+  // Near and far clipping planes of the model in metres (visual/map znear, zfar times the extent).
+  double znear() const { return model_->vis.map.znear * model_->stat.extent; }
+  double zfar() const { return model_->vis.map.zfar * model_->stat.extent; }
+
+  // Advances the physics to simulation time t_ns (if not there yet) and copies the state at t_ns
+  // into `out`, with positions, cameras and lights computed. Requests for times that are already
+  // past are served from a history of recent states, so sensors running at different rates or
+  // lagging on another thread still see the state of their own timestamp.
+  void state_at(std::int64_t t_ns, mjData* out);
+  DataPtr make_data() const;
+
+  // Runs fn(model, data) under the world lock: arms write controls, read contacts.
+  template <class F>
+  auto with_data(F&& fn) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return fn(model_, data_);
+  }
+
+  const std::vector<SimObject>& objects() const { return objects_; }
+  // Index into objects() of each geom (-1 for scenery).
+  const std::vector<int>& geom_object() const { return geom_object_; }
+
+  int camera_id(const std::string& name) const { return mj_name2id(model_, mjOBJ_CAMERA, name.c_str()); }
+  int body_id(const std::string& name) const { return mj_name2id(model_, mjOBJ_BODY, name.c_str()); }
+  std::vector<std::string> names(mjtObj type) const;
+
+  // Poses in the world frame computed in `d` (a state from state_at).
+  Eigen::Isometry3d body_pose(const mjData* d, int body) const;
+  // The optical frame (z forward, x right, y down) of a model camera; MuJoCo cameras look along
+  // their -z with y up, so the optical frame is the camera frame turned 180 degrees about x.
+  Eigen::Isometry3d camera_optical_pose(const mjData* d, int camera) const;
+  double camera_fovy_deg(int camera) const { return model_->cam_fovy[camera]; }
+
+ private:
+  struct State {
+    std::int64_t step = 0;
+    std::vector<mjtNum> qpos, mocap_pos, mocap_quat;
+  };
+  struct Waypoints {  // scripted mocap motion from <numeric name="waypoints:BODY" data="t x y z ...">
+    int mocap = -1;
+    std::vector<double> t;
+    std::vector<Eigen::Vector3d> p;
+  };
+  void randomise();
+  void find_objects();
+  void read_waypoints();
+  void apply_waypoints(double time);
+  void record_state();
+  void step_to(std::int64_t step);
+  const State& state_of(std::int64_t step) const;
+
+  std::string scene_file_;
+  WorldOptions options_;
+  mjModel* model_ = nullptr;
+  mjData* data_ = nullptr;
+  std::mutex mutex_;
+  std::int64_t step_ = 0;  // physics steps taken; sim time = step_ * timestep
+  std::deque<State> history_;
+  std::vector<SimObject> objects_;
+  std::vector<int> geom_object_;
+  std::vector<Waypoints> waypoints_;
+};
+
+// Installs a MuJoCo error handler that throws SimError instead of exiting the process (once).
+void install_error_handler();
+
+// Levenshtein-closest candidate ("" when nothing is close), for did-you-mean hints.
+std::string closest_name(const std::string& word, const std::vector<std::string>& candidates);
+
+}  // namespace graspflow::sim

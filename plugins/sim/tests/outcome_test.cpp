@@ -1,0 +1,74 @@
+// grasp_outcome: lifted for more than hold_time above lift_height -> grasp_success 1, else 0;
+// and in the physics: an object lifted by a welded gripper counts, the one left behind does not.
+#include <gtest/gtest.h>
+
+#include "graspflow/runtime.hpp"
+#include "graspflow/types/ground_truth.hpp"
+#include "sim_test_util.hpp"
+
+namespace gf = graspflow;
+
+namespace {
+
+gf::GroundTruth at_height(double z) {
+  gf::GroundTruth gt;
+  gf::GroundTruthObject o;
+  o.id = "cube";
+  o.pose_world.translation() = Eigen::Vector3d(0.4, 0, z);
+  gt.objects.push_back(o);
+  return gt;
+}
+
+// Runs grasp_outcome over heights sampled every 100 ms; returns the grasp_success metric.
+// A missing lift is decided at the last sample (decide_at), as stop-time metrics do not reach the report.
+double outcome(const std::vector<double>& heights, const std::string& params = "") {
+  auto runner = sim_test::plugin_node("grasp_outcome");
+  runner.params("{decide_at: " + std::to_string(0.1 * double(heights.size() - 1)) + params + "}");
+  for (std::size_t i = 0; i < heights.size(); ++i)
+    runner.push<gf::GroundTruth>("ground_truth", at_height(heights[i]), gf::Timestamp(i) * 100000000);
+  const auto r = runner.run();
+  EXPECT_TRUE(r.ok) << r.error;
+  return r.report.metrics.at("grasp_success").mean;
+}
+
+}  // namespace
+
+TEST(GraspOutcome, LiftedLongEnoughIsASuccess) {
+  std::vector<double> lifted{0.22, 0.22};
+  for (int i = 0; i < 13; ++i) lifted.push_back(0.30);  // 1.2 s above the table
+  EXPECT_EQ(outcome(lifted), 1.0);
+}
+
+TEST(GraspOutcome, TooShortTooLowOrDroppedIsAFailure) {
+  std::vector<double> brief{0.22, 0.30, 0.30, 0.30, 0.30, 0.30, 0.22, 0.22};  // 0.4 s up
+  EXPECT_EQ(outcome(brief), 0.0);
+  std::vector<double> low(15, 0.24);  // 2 cm up only
+  low[0] = 0.22;
+  EXPECT_EQ(outcome(low), 0.0);
+  EXPECT_EQ(outcome({0.22, 0.22, 0.22}), 0.0);
+  // ...unless the thresholds say so.
+  EXPECT_EQ(outcome(low, ", lift_height: 0.01, hold_time: 0.5"), 1.0);
+}
+
+TEST(GraspOutcome, PhysicsLiftOfAWeldedObjectCountsAndTheObjectLeftBehindDoesNot) {
+  gf::PluginRegistry registry;
+  std::vector<std::string> errors;
+  registry.load_directories({GRASPFLOW_PLUGIN_DIR}, errors);
+  ASSERT_TRUE(errors.empty()) << errors.front();
+  auto run = [&](const std::string& object) {
+    const std::string yaml = "graph: lift\nnodes:\n"
+                             "  cam: {type: sim_mono_camera, params: {scene: '" + sim_test::test_scene("lift.xml") +
+                             "', camera: top, width: 64, height: 48, fps: 10, count: 20, visibility: false}}\n"
+                             "  outcome: {type: grasp_outcome, params: {object: " + object + ", decide_at: 1.9}}\n"
+                             "edges:\n  - cam.ground_truth -> outcome.ground_truth\n";
+    const auto loaded = gf::load_graph_text(yaml, "lift.yaml", registry);
+    EXPECT_TRUE(loaded.ok()) << (loaded.diagnostics.empty() ? "" : loaded.diagnostics.front().str());
+    const auto result = gf::run_graph(*loaded.model);
+    EXPECT_TRUE(result.ok) << result.error;
+    EXPECT_EQ(result.report.metrics.at("grasp_success").count, 1);
+    return result.report.metrics.at("grasp_success");
+  };
+  const auto held = run("held");
+  EXPECT_EQ(held.mean, 1.0);
+  EXPECT_EQ(run("left").mean, 0.0);
+}

@@ -1,0 +1,167 @@
+// sim_rgbd_camera on the ur5_kinect cell: the wood cube appears where its true pose projects to,
+// at the true metric depth; ground truth agrees; bad parameters give clear errors.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "graspflow/types/ground_truth.hpp"
+#include "graspflow/types/image.hpp"
+#include "sim_test_util.hpp"
+#include "world.hpp"
+
+namespace gf = graspflow;
+using sim_test::plugin_node;
+using sim_test::scene;
+
+namespace {
+
+// The thesis' Kinect v2 camera_info (seed 001): fx = fy = 589.367 at 640x480. The principal point
+// is the image centre in MuJoCo: (W - 1) / 2 with integer pixel centres.
+constexpr double kF = 589.3671569219632, kCx = 319.5, kCy = 239.5;
+
+struct Truth {
+  Eigen::Isometry3d world_T_optical;
+  Eigen::Isometry3d world_T_cube;
+};
+
+// Truth straight from the scene's state, independent of the node.
+Truth truth_of(const std::string& body) {
+  graspflow::sim::World world(scene("ur5_kinect.xml"));
+  auto data = world.make_data();
+  world.state_at(0, data.get());
+  return {world.camera_optical_pose(data.get(), world.camera_id("kinect")),
+          world.body_pose(data.get(), world.body_id(body))};
+}
+
+Eigen::Vector2d project(const Eigen::Vector3d& p) { return {kF * p.x() / p.z() + kCx, kF * p.y() / p.z() + kCy}; }
+
+}  // namespace
+
+TEST(SimRgbdCamera, WoodCubeCentreAndDepthMatchItsTruePose) {
+  auto runner = plugin_node("sim_rgbd_camera");
+  runner.params("{scene: '" + scene("ur5_kinect.xml") + "', camera: kinect, count: 1}");
+  const auto result = runner.run();
+  ASSERT_TRUE(result.ok) << result.error;
+  ASSERT_EQ(runner.outputs("rgb").size(), 1u);
+  const auto& rgb = runner.outputs("rgb")[0].get<gf::Image>();
+  const auto& depth = runner.outputs("depth")[0].get<gf::DepthImage>();
+  ASSERT_EQ(rgb.mat.size(), cv::Size(640, 480));
+  ASSERT_TRUE(rgb.camera.has_value());
+  EXPECT_NEAR(rgb.camera->fx, kF, 0.01);
+  EXPECT_NEAR(rgb.camera->fy, kF, 0.01);
+  EXPECT_DOUBLE_EQ(rgb.camera->cx, kCx);
+  EXPECT_DOUBLE_EQ(rgb.camera->cy, kCy);
+
+  const Truth t = truth_of("obj_wood_cube");
+  // The camera is where the cell says: (0.4, 0, 1), looking down, image right = world -y.
+  EXPECT_LT((t.world_T_optical.translation() - Eigen::Vector3d(0.4, 0, 1)).norm(), 1e-9);
+  EXPECT_LT((t.world_T_optical.linear().col(2) - Eigen::Vector3d(0, 0, -1)).norm(), 1e-6);
+  EXPECT_LT((t.world_T_optical.linear().col(0) - Eigen::Vector3d(0, -1, 0)).norm(), 1e-6);
+
+  // Top face centre of the 5 cm cube, in the optical frame: fronto-parallel, so it projects to the
+  // centroid of the top face's image.
+  const Eigen::Vector3d top = t.world_T_optical.inverse() * (t.world_T_cube * Eigen::Vector3d(0, 0, 0.025));
+  const Eigen::Vector2d expected = project(top);
+
+  // Measured from the rendered depth alone: pixels at the top face's depth (within 0.5 mm), the
+  // connected region nearest the expected position.
+  cv::Mat on_top = (cv::abs(depth.depth - top.z()) < 0.0005);
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(on_top, labels, stats, centroids);
+  double best = 1e9;
+  Eigen::Vector2d measured(0, 0);
+  int area = 0;
+  for (int i = 1; i < n; ++i) {
+    const Eigen::Vector2d c(centroids.at<double>(i, 0), centroids.at<double>(i, 1));
+    if ((c - expected).norm() < best) best = (c - expected).norm(), measured = c, area = stats.at<int>(i, cv::CC_STAT_AREA);
+  }
+  EXPECT_LT(best, 0.5) << "measured " << measured.transpose() << " expected " << expected.transpose();
+  const double side_px = kF * 0.05 / top.z();
+  EXPECT_NEAR(area, side_px * side_px, 0.1 * side_px * side_px);
+
+  const int u = int(std::lround(expected.x())), v = int(std::lround(expected.y()));
+  EXPECT_LT(std::abs(depth.depth.at<float>(v, u) - top.z()), 0.001);
+
+  // The wood texture is there: brownish (R > G > B) and not flat.
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(rgb.mat(cv::Rect(u - 10, v - 10, 21, 21)), mean, stddev);
+  EXPECT_GT(mean[2], mean[1]);
+  EXPECT_GT(mean[1], mean[0]);
+  EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 10.0);
+}
+
+TEST(SimRgbdCamera, GroundTruthAgreesWithTheScene) {
+  auto runner = plugin_node("sim_rgbd_camera");
+  runner.params("{scene: '" + scene("ur5_kinect.xml") + "', camera: kinect, count: 1}");
+  ASSERT_TRUE(runner.run().ok);
+  const auto& gt = runner.outputs("ground_truth")[0].get<gf::GroundTruth>();
+  ASSERT_EQ(gt.objects.size(), 3u);
+  for (const auto& o : gt.objects) {
+    const Truth t = truth_of("obj_" + o.id);
+    EXPECT_LT((o.pose_world.translation() - t.world_T_cube.translation()).norm(), 1e-9) << o.id;
+    EXPECT_LT((o.pose_sensor.translation() - (t.world_T_optical.inverse() * t.world_T_cube).translation()).norm(), 1e-9);
+    EXPECT_LT((o.size - Eigen::Vector3d::Constant(0.05)).norm(), 1e-9);
+    EXPECT_GT(o.visible_fraction, 0.95) << o.id;
+    const Eigen::Vector2d c = project(o.pose_sensor.translation());
+    EXPECT_TRUE(o.box.contains(cv::Point2d(c.x(), c.y()))) << o.id;
+    // The oriented box hugs the mask (pixel centres: a little smaller than the pixel count).
+    EXPECT_NEAR(o.obb.size.area(), cv::countNonZero(o.mask), 0.2 * cv::countNonZero(o.mask)) << o.id;
+    EXPECT_GT(cv::countNonZero(o.mask), 1000) << o.id;
+  }
+  // The pink cube sits right under the camera: its mask is the top face, centred on its projection.
+  const auto pink = std::find_if(gt.objects.begin(), gt.objects.end(), [](const auto& o) { return o.id == "pink_cube"; });
+  ASSERT_NE(pink, gt.objects.end());
+  const cv::Moments m = cv::moments(pink->mask, true);
+  const Eigen::Vector2d c = project(pink->pose_sensor * Eigen::Vector3d(0, 0, 0.025));
+  EXPECT_NEAR(m.m10 / m.m00, c.x(), 0.5);
+  EXPECT_NEAR(m.m01 / m.m00, c.y(), 0.5);
+}
+
+TEST(SimRgbdCamera, SameSeedSameFramesOtherSeedOtherFrames) {
+  auto render = [](int seed) {
+    auto runner = plugin_node("sim_rgbd_camera");
+    runner.params("{scene: '" + scene("ur5_kinect.xml") + "', camera: kinect, count: 1, width: 160, height: 120," +
+                  " seed: " + std::to_string(seed) + ", pose_jitter: 0.03, yaw_jitter: 45, noise: 0.002, rgb_noise: 3}");
+    EXPECT_TRUE(runner.run().ok);
+    return runner.outputs("rgb")[0].get<gf::Image>().mat.clone();
+  };
+  const cv::Mat a = render(7), b = render(7), c = render(8);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_L1), 0.0);
+  EXPECT_GT(cv::norm(a, c, cv::NORM_L1), 1000.0);
+}
+
+TEST(SimRgbdCamera, BadParametersNameTheNodeAndParameter) {
+  {
+    auto runner = plugin_node("sim_rgbd_camera");
+    runner.params("{scene: no_such_scene.xml, count: 1}");
+    const auto r = runner.run();
+    EXPECT_FALSE(r.ok);
+    EXPECT_NE(r.error.find("parameter 'scene'"), std::string::npos) << r.error;
+    EXPECT_NE(r.error.find("no_such_scene.xml"), std::string::npos) << r.error;
+  }
+  {
+    auto runner = plugin_node("sim_rgbd_camera");
+    runner.params("{scene: '" + scene("ur5_kinect.xml") + "', camera: kinnect, count: 1}");
+    const auto r = runner.run();
+    EXPECT_FALSE(r.ok);
+    EXPECT_NE(r.error.find("parameter 'camera'"), std::string::npos) << r.error;
+    EXPECT_NE(r.error.find("did you mean 'kinect'"), std::string::npos) << r.error;
+  }
+  {
+    auto runner = plugin_node("sim_mono_camera");
+    runner.params("{scene: '" + scene("ur5_kinect.xml") + "', body: base_link, count: 1}");
+    const auto r = runner.run();
+    EXPECT_FALSE(r.ok);
+    EXPECT_NE(r.error.find("parameter 'fovy'"), std::string::npos) << r.error;
+  }
+  {
+    auto runner = plugin_node("sim_rgbd_camera");
+    runner.params("{scene: '" + scene("ur5_kinect.xml") + "', width: 0}");
+    try {
+      runner.run();
+      ADD_FAILURE() << "a zero width was accepted";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find("width"), std::string::npos) << e.what();
+    }
+  }
+}

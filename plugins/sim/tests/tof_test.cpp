@@ -1,0 +1,156 @@
+// sim_tof_camera: SR4000 geometry, noise statistics, mixed pixels at depth edges, origin offset.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "graspflow/types/ground_truth.hpp"
+#include "graspflow/types/image.hpp"
+#include "graspflow/types/point_cloud.hpp"
+#include "sim_test_util.hpp"
+#include "tof_model.hpp"
+
+namespace gf = graspflow;
+using sim_test::plugin_node;
+using sim_test::test_scene;
+
+namespace {
+
+struct TofRun {
+  gf::PointCloud cloud;
+  gf::GroundTruth gt;
+  Eigen::Isometry3d world_T_optical;
+  std::vector<gf::Timestamp> stamps;
+};
+
+TofRun run_tof(const std::string& extra, int frames = 1) {
+  auto runner = plugin_node("sim_tof_camera");
+  runner.params("{scene: '" + test_scene("tof_box.xml") + "', camera: tof, count: " + std::to_string(frames) + extra + "}");
+  const auto r = runner.run();
+  EXPECT_TRUE(r.ok) << r.error;
+  TofRun out;
+  out.cloud = runner.outputs("cloud").at(0).get<gf::PointCloud>();
+  out.gt = runner.outputs("ground_truth").at(0).get<gf::GroundTruth>();
+  out.world_T_optical = runner.outputs("sensor_pose").at(0).get<Eigen::Isometry3d>();
+  for (const auto& p : runner.outputs("cloud")) out.stamps.push_back(p.timestamp());
+  return out;
+}
+
+// Height above the table (world z) of cloud point i, given the configured origin offset.
+double world_z(const TofRun& r, std::size_t i, const Eigen::Vector3d& offset) {
+  const auto& p = r.cloud.cloud.points[i];
+  return (r.world_T_optical * (Eigen::Vector3d(p.x, p.y, p.z) + offset)).z();
+}
+
+// Table pixels at least `margin` pixels away from the box's image.
+cv::Mat table_pixels(const TofRun& r, int margin) {
+  cv::Mat box = r.gt.objects.at(0).mask, grown;
+  cv::dilate(box, grown, cv::Mat(), cv::Point(-1, -1), margin);
+  return grown == 0;
+}
+
+const Eigen::Vector3d kDefaultOffset(0, 0, 0.02);
+
+}  // namespace
+
+TEST(SimTofCamera, OrganizedSr4000CloudAtThirtyFps) {
+  const TofRun r = run_tof(", white_noise: 0, amplitude_noise: 0", 3);
+  EXPECT_EQ(r.cloud.cloud.width, 176u);
+  EXPECT_EQ(r.cloud.cloud.height, 144u);
+  EXPECT_TRUE(r.cloud.cloud.isOrganized());
+  EXPECT_EQ(r.cloud.cloud.points.size(), 176u * 144u);
+  ASSERT_EQ(r.stamps.size(), 3u);
+  EXPECT_NEAR(double(r.stamps[2] - r.stamps[1]), 1e9 / 30.0, 1.0);
+  const std::string suffix = "_optical_origin";
+  ASSERT_GE(r.cloud.frame_id.size(), suffix.size());
+  EXPECT_EQ(r.cloud.frame_id.substr(r.cloud.frame_id.size() - suffix.size()), suffix);
+}
+
+TEST(SimTofCamera, NoiseFreeTablePointsLieOnTheTablePlane) {
+  const TofRun r = run_tof(", white_noise: 0, amplitude_noise: 0");
+  const cv::Mat table = table_pixels(r, 2);
+  int n = 0;
+  for (int v = 0; v < 144; ++v)
+    for (int u = 0; u < 176; ++u) {
+      if (!table.at<unsigned char>(v, u)) continue;
+      ASSERT_TRUE(std::isfinite(r.cloud.cloud.at(u, v).z)) << u << "," << v;
+      EXPECT_NEAR(world_z(r, std::size_t(v) * 176 + u, kDefaultOffset), 0.0, 2e-4) << u << "," << v;
+      ++n;
+    }
+  EXPECT_GT(n, 15000);
+}
+
+TEST(SimTofCamera, TableResidualsFollowTheNoiseModel) {
+  const TofRun r = run_tof("");  // default noise: white 2 mm + 4 mm at the reference amplitude
+  const gf::sim::TofParams model;
+  const cv::Mat table = table_pixels(r, 2);
+  double sum = 0, sum2 = 0;
+  int n = 0, outliers = 0;
+  for (int v = 0; v < 144; ++v)
+    for (int u = 0; u < 176; ++u) {
+      if (!table.at<unsigned char>(v, u)) continue;
+      const std::size_t i = std::size_t(v) * 176 + u;
+      const auto& p = r.cloud.cloud.points[i];
+      ASSERT_TRUE(std::isfinite(p.z));
+      // Range noise sigma of this pixel, projected on the vertical (the ray's z component).
+      const double sigma = model.white_noise_m + model.amplitude_noise_m * model.reference_amplitude / p.intensity;
+      const Eigen::Vector3d ray = (Eigen::Vector3d(p.x, p.y, p.z) + kDefaultOffset).normalized();
+      const double e = world_z(r, i, kDefaultOffset) / (sigma * std::abs(ray.z()));
+      sum += e, sum2 += e * e, ++n;
+      outliers += std::abs(e) > 5;
+    }
+  ASSERT_GT(n, 15000);
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 0.05);
+  EXPECT_NEAR(sd, 1.0, 0.1);  // within the noise of the true plane, and the noise is really there
+  EXPECT_LT(outliers, 5);
+}
+
+TEST(SimTofCamera, MixedPixelsAppearAtDepthEdgesOnlyWithSubpixelMixing) {
+  auto count_flying = [](const TofRun& r) {
+    int flying = 0, elsewhere = 0;
+    cv::Mat box = r.gt.objects.at(0).mask, edge, grown, shrunk;
+    cv::dilate(box, grown, cv::Mat(), cv::Point(-1, -1), 2);
+    cv::erode(box, shrunk, cv::Mat(), cv::Point(-1, -1), 2);
+    edge = grown & ~shrunk;
+    for (int v = 0; v < 144; ++v)
+      for (int u = 0; u < 176; ++u) {
+        const double z = world_z(r, std::size_t(v) * 176 + u, kDefaultOffset);
+        // Neither the table (0) nor the box top (0.1): seen from above there is no such surface.
+        if (!(z > 0.01 && z < 0.09)) continue;
+        (edge.at<unsigned char>(v, u) ? flying : elsewhere)++;
+      }
+    return std::make_pair(flying, elsewhere);
+  };
+  const auto mixed = count_flying(run_tof(", white_noise: 0, amplitude_noise: 0, supersample: 3"));
+  EXPECT_GT(mixed.first, 20);
+  EXPECT_EQ(mixed.second, 0);
+  const auto sharp = count_flying(run_tof(", white_noise: 0, amplitude_noise: 0, supersample: 1"));
+  EXPECT_EQ(sharp.first + sharp.second, 0);
+}
+
+TEST(SimTofCamera, CloudOriginSitsAtTheConfiguredOffset) {
+  const TofRun centred = run_tof(", white_noise: 0, amplitude_noise: 0, origin_offset: [0, 0, 0]");
+  const TofRun shifted = run_tof(", white_noise: 0, amplitude_noise: 0, origin_offset: [0.01, -0.02, 0.03]");
+  int compared = 0;
+  for (std::size_t i = 0; i < centred.cloud.cloud.points.size(); ++i) {
+    const auto &a = centred.cloud.cloud.points[i], &b = shifted.cloud.cloud.points[i];
+    if (!std::isfinite(a.z)) continue;
+    EXPECT_NEAR(a.x - b.x, 0.01, 1e-5);
+    EXPECT_NEAR(a.y - b.y, -0.02, 1e-5);
+    EXPECT_NEAR(a.z - b.z, 0.03, 1e-5);
+    ++compared;
+  }
+  EXPECT_GT(compared, 20000);
+  // With no offset, the point at the image centre is straight below the optical centre: (0, 0, 0.9).
+  const auto& c = centred.cloud.cloud.at(88, 72);
+  EXPECT_NEAR(c.z, 0.9, 0.002);
+}
+
+TEST(SimTofCamera, BadOffsetIsAClearError) {
+  auto runner = plugin_node("sim_tof_camera");
+  runner.params("{scene: '" + test_scene("tof_box.xml") + "', camera: tof, count: 1, origin_offset: [0, 0]}");
+  const auto r = runner.run();
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("parameter 'origin_offset'"), std::string::npos) << r.error;
+}

@@ -1,0 +1,137 @@
+// graspflow_sim_dataset: writes N labelled frames of a sim cell for training and benchmarks.
+//
+// Frame i is rendered by the plugin's own camera node (through the node harness) with the world
+// randomised from seed + i, so the same seed always gives the same data set. Per frame:
+//   NNNNNN.png         colour image (bgr8, or mono8 for a mono camera)
+//   NNNNNN_depth.png   depth in millimetres, 16 bit, 0 = unknown (RGB-D cameras only)
+//   NNNNNN.json        ground truth: camera model, per object id, class, poses, size, boxes, angle, visibility
+//   NNNNNN.txt         darknet/YOLO labels: class cx cy w h (normalised), objects >= --min-visible
+// and classes.txt (one object id per line: the YOLO class index is the line number).
+//
+//   graspflow_sim_dataset --scene plugins/sim/scenes/ur5_kinect.xml --camera kinect --count 100 \
+//       --seed 1 --pose-jitter 0.05 --yaw-jitter 180 --light-jitter 0.3 --out /tmp/ur5_set
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "graspflow/testing.hpp"
+#include "graspflow/types/ground_truth.hpp"
+#include "graspflow/types/image.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+json pose_json(const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond q(T.linear());
+  return {{"position", {T.translation().x(), T.translation().y(), T.translation().z()}},
+          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+void progress(int done, int total) {
+  const int width = 40, filled = total ? done * width / total : width;
+  std::fprintf(stderr, "\r[%s%s] %d/%d", std::string(std::size_t(filled), '#').c_str(),
+               std::string(std::size_t(width - filled), ' ').c_str(), done, total);
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Writes N labelled frames (images, depth, JSON ground truth, YOLO labels) of a sim cell"};
+  std::string scene, camera = "kinect", node_type = "sim_rgbd_camera", out_dir, plugin_dir;
+  int count = 10, width = 0, height = 0;
+  std::int64_t seed = 0;
+  double pose_jitter = 0, yaw_jitter = 0, light_jitter = 0, noise = 0, rgb_noise = 0, settle = 0.0, min_visible = 0.2;
+  app.add_option("--scene", scene, "MJCF scene file")->required()->check(CLI::ExistingFile);
+  app.add_option("--camera", camera, "model camera name")->capture_default_str();
+  app.add_option("--node", node_type, "camera node type: sim_rgbd_camera or sim_mono_camera")->capture_default_str();
+  app.add_option("--count", count, "frames to write")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "base seed: frame i uses seed + i")->capture_default_str();
+  app.add_option("--width", width, "image width (0: the node's default)");
+  app.add_option("--height", height, "image height (0: the node's default)");
+  app.add_option("--pose-jitter", pose_jitter, "+- metres added to free objects' x, y");
+  app.add_option("--yaw-jitter", yaw_jitter, "+- degrees of rotation about z");
+  app.add_option("--light-jitter", light_jitter, "relative light intensity jitter");
+  app.add_option("--noise", noise, "depth noise sigma, m (RGB-D) or image noise, grey levels (mono)");
+  app.add_option("--rgb-noise", rgb_noise, "colour noise sigma, grey levels (RGB-D)");
+  app.add_option("--settle", settle, "simulated seconds before the frame is taken (objects come to rest)");
+  app.add_option("--min-visible", min_visible, "visible fraction an object needs for a YOLO label")->capture_default_str();
+  app.add_option("--plugin-path", plugin_dir, "directory of libgraspflow_sim.so (default: the search path)");
+  app.add_option("--out", out_dir, "output directory")->required();
+  CLI11_PARSE(app, argc, argv);
+
+  fs::create_directories(out_dir);
+  std::vector<std::string> classes;
+  const bool rgbd = node_type == "sim_rgbd_camera";
+  const std::string image_port = rgbd ? "rgb" : "image";
+  const double fps = settle > 0 ? 1.0 / settle : 30.0;
+  progress(0, count);
+  for (int i = 0; i < count; ++i) {
+    std::vector<std::string> dirs;
+    if (!plugin_dir.empty()) dirs.push_back(plugin_dir);
+    graspflow::testing::NodeRunner runner(node_type, dirs);
+    std::string params = "{scene: '" + fs::absolute(scene).string() + "', camera: " + camera +
+                         ", seed: " + std::to_string(seed + i) + ", pose_jitter: " + std::to_string(pose_jitter) +
+                         ", yaw_jitter: " + std::to_string(yaw_jitter) + ", light_jitter: " + std::to_string(light_jitter) +
+                         ", noise: " + std::to_string(noise) + ", fps: " + std::to_string(fps) +
+                         ", count: " + std::to_string(settle > 0 ? 2 : 1);
+    if (rgbd) params += ", rgb_noise: " + std::to_string(rgb_noise);
+    if (width > 0) params += ", width: " + std::to_string(width);
+    if (height > 0) params += ", height: " + std::to_string(height);
+    runner.params(params + "}");
+    auto result = runner.run();
+    if (!result.ok) {
+      std::fprintf(stderr, "\nframe %d: %s\n", i, result.error.c_str());
+      return 1;
+    }
+    // With --settle the second frame (t = settle) is the one written.
+    const auto& image = runner.outputs(image_port).back().get<graspflow::Image>();
+    const auto& gt = runner.outputs("ground_truth").back().get<graspflow::GroundTruth>();
+    char stem[32];
+    std::snprintf(stem, sizeof(stem), "%06d", i);
+    const fs::path base = fs::path(out_dir) / stem;
+    cv::imwrite(base.string() + ".png", image.mat);
+    if (rgbd) {
+      const auto& depth = runner.outputs("depth").back().get<graspflow::DepthImage>().depth;
+      cv::Mat mm(depth.size(), CV_16U);
+      for (int y = 0; y < depth.rows; ++y)
+        for (int x = 0; x < depth.cols; ++x) {
+          const float d = depth.at<float>(y, x);
+          mm.at<std::uint16_t>(y, x) = std::isfinite(d) ? cv::saturate_cast<std::uint16_t>(d * 1000.0f) : 0;
+        }
+      cv::imwrite(base.string() + "_depth.png", mm);
+    }
+    json j;
+    const auto& cam = *image.camera;
+    j["camera"] = {{"width", cam.width}, {"height", cam.height}, {"fx", cam.fx}, {"fy", cam.fy}, {"cx", cam.cx}, {"cy", cam.cy}};
+    j["sensor_frame"] = gt.sensor_frame;
+    j["seed"] = seed + i;
+    std::ofstream labels(base.string() + ".txt");
+    for (const auto& o : gt.objects) {
+      auto it = std::find(classes.begin(), classes.end(), o.id);
+      if (it == classes.end()) it = classes.insert(classes.end(), o.id);
+      const int cls = int(it - classes.begin());
+      j["objects"].push_back({{"id", o.id}, {"class", cls}, {"pose_world", pose_json(o.pose_world)},
+                              {"pose_sensor", pose_json(o.pose_sensor)}, {"size", {o.size.x(), o.size.y(), o.size.z()}},
+                              {"box", {o.box.x, o.box.y, o.box.width, o.box.height}},
+                              {"obb", {{"center", {o.obb.center.x, o.obb.center.y}}, {"size", {o.obb.size.width, o.obb.size.height}},
+                                       {"angle_deg", o.obb.angle}}},
+                              {"angle_deg", o.angle_deg}, {"visible_fraction", o.visible_fraction}});
+      if (o.box.area() <= 0 || o.visible_fraction < min_visible) continue;
+      // darknet: box centre and size normalised by the image size; pixel (u) covers [u, u + 1) here.
+      labels << cls << ' ' << (o.box.x + 0.5 * o.box.width) / cam.width << ' ' << (o.box.y + 0.5 * o.box.height) / cam.height
+             << ' ' << o.box.width / cam.width << ' ' << o.box.height / cam.height << '\n';
+    }
+    std::ofstream(base.string() + ".json") << j.dump(1) << '\n';
+    progress(i + 1, count);
+  }
+  std::ofstream names(fs::path(out_dir) / "classes.txt");
+  for (const auto& c : classes) names << c << '\n';
+  std::printf("wrote %d frames to %s\n", count, out_dir.c_str());
+  return 0;
+}
