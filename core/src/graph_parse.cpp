@@ -78,6 +78,49 @@ std::string yaml_error_hint(const SourceFile& file, const YAML::ParserException&
   return {};
 }
 
+// The line where a second YAML document starts, or 0. YAML::Load reads only the first one, and
+// YAML::LoadAll of yaml-cpp 0.7 loops forever on some malformed input (fixed upstream in
+// jbeder/yaml-cpp#1319), so documents are told apart here: a second one starts at a '---' line
+// after content, or at content after a '...' line. Such markers cannot occur inside content.
+int second_document_line(const std::string& text) {
+  bool content = false, ended = false;
+  std::istringstream in(text);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    auto marker = [&](const char* m) {
+      return line.compare(0, 3, m) == 0 && (line.size() == 3 || line[3] == ' ' || line[3] == '\t');
+    };
+    const auto first = line.find_first_not_of(" \t");
+    const bool blank = first == std::string::npos || line[first] == '#';
+    if (marker("---")) {
+      if (content || ended) return number;
+      const auto rest = line.find_first_not_of(" \t", 3);
+      content = rest != std::string::npos && line[rest] != '#';  // "--- {nodes: ...}"
+    } else if (marker("...")) {
+      ended = content || ended;
+    } else if (!blank && !(line[0] == '%' && !content)) {  // %YAML directives precede the document
+      if (ended) return number;
+      content = true;
+    }
+  }
+  return 0;
+}
+
+// The first character that is not blank, a comment, a document marker or a directive (line 0: none).
+SourceLoc first_content(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#' || line[0] == '%') continue;
+    if ((line.rfind("---", 0) == 0 || line.rfind("...", 0) == 0) && line.find_first_not_of(" \t\r", 3) == std::string::npos)
+      continue;
+    return {"", number, static_cast<int>(first) + 1};
+  }
+  return {};
+}
+
 const char* kind_of(const YAML::Node& n) {
   if (n.IsSequence()) return "a list";
   if (n.IsScalar()) return "a single value";
@@ -96,18 +139,25 @@ class Parser {
   void parse(std::unique_ptr<SourceFile> owned, bool is_root, std::vector<Included> chain) {
     const SourceFile& file = *owned;
     out_.files.push_back(std::move(owned));
-    std::vector<YAML::Node> docs;
+    YAML::Node loaded;
     try {
-      docs = YAML::LoadAll(file.text);
+      loaded = YAML::Load(file.text);
     } catch (const YAML::ParserException& e) {
       sink_.error({file.path, e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg + yaml_error_hint(file, e));
       return;
     }
-    if (docs.size() > 1) {
-      sink_.error(loc_of(file, docs[1]), "a graph file holds one YAML document; this is a second one (after '---')");
+    if (const int line = second_document_line(file.text)) {
+      sink_.error({file.path, line, 1}, "a graph file holds one YAML document; this is a second one");
       return;
     }
-    const YAML::Node doc = docs.empty() ? YAML::Node() : docs.front();
+    const YAML::Node doc = loaded;
+    if (doc.IsNull() && first_content(file.text).line > 0) {
+      // yaml-cpp reads some garbage (a lone ',') as an empty document.
+      const SourceLoc at = first_content(file.text);
+      sink_.error({file.path, at.line, at.col}, std::string(is_root ? "a graph file" : "an included file") +
+                                                    " must be a YAML map, not a null value");
+      return;
+    }
     if (doc.IsNull()) {
       if (is_root) sink_.error({file.path, 0, 0}, "the graph file is empty: expected a map with 'nodes' and 'edges'");
       else sink_.warning({file.path, 0, 0}, "the included file is empty");

@@ -86,6 +86,10 @@ TEST(Robustness, OddInputsGiveDiagnostics) {
       std::string(5000, '[') + std::string(5000, ']'),
       std::string(3000, '{') ,
       "nodes:\n" + std::string(200, ' ') + "x: {type: counter}\n",
+      // yaml-cpp 0.7's LoadAll loops forever on these (jbeder/yaml-cpp#1319); the fuzzer found it.
+      "\n,\n",
+      "nodes: {a: {type: counter}}\n---\n,\n",
+      "- a: (b in (\n\"c\",\n    \"d\"\n    )  )  \n    ",
   };
   for (const auto& text : inputs) {
     const auto g = load_text(text, {"a.b=[", "x.y=1", "=", "a.=3"});

@@ -1,4 +1,4 @@
-# expect: FILE:8:1: error: a graph file holds one YAML document; this is a second one (after '---')
+# expect: FILE:7:1: error: a graph file holds one YAML document; this is a second one
 nodes:
   src: {type: counter}
   sink: {type: record}
