@@ -1,0 +1,130 @@
+#include "safety.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace graspflow::arms {
+
+namespace {
+std::string vec3(const Eigen::Vector3d& p) {
+  std::ostringstream s;
+  s.precision(4);
+  s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return s.str();
+}
+// Joint-space subdivision when checking the workspace between samples.
+constexpr double kWorkspaceCheckStep = 0.02;
+}  // namespace
+
+std::string Workspace::str() const {
+  std::ostringstream s;
+  s.precision(4);
+  s << "[" << min.x() << ", " << max.x() << "] x [" << min.y() << ", " << max.y() << "] x [" << min.z() << ", "
+    << max.z() << "]";
+  return s.str();
+}
+
+SafetyLimits SafetyLimits::of(const RobotModel& model) {
+  SafetyLimits l;
+  l.lower = model.lower();
+  l.upper = model.upper();
+  l.max_velocity = model.max_velocity();
+  l.max_acceleration = model.max_acceleration();
+  return l;
+}
+
+MotionGuard::MotionGuard(RobotModel model, SafetyLimits limits) : model_(std::move(model)), limits_(std::move(limits)) {
+  const int n = model_.dof();
+  if (limits_.lower.size() != n || limits_.upper.size() != n || limits_.max_velocity.size() != n ||
+      limits_.max_acceleration.size() != n)
+    throw std::invalid_argument("safety limits for the " + model_.name + " need " + std::to_string(n) + " joints");
+  if ((limits_.max_velocity.array() <= 0).any() || (limits_.max_acceleration.array() <= 0).any())
+    throw std::invalid_argument("velocity and acceleration limits must be positive");
+}
+
+void MotionGuard::check_configuration(const JointVector& q, const std::string& where) const {
+  if (q.size() != model_.dof())
+    throw GuardError(where + ": " + std::to_string(q.size()) + " joint values for the " + std::to_string(model_.dof()) +
+                     "-joint " + model_.name);
+  for (int j = 0; j < model_.dof(); ++j) {
+    if (!std::isfinite(q[j])) throw GuardError(where + ": joint " + model_.joints[j].name + " is not finite");
+    if (q[j] < limits_.lower[j] || q[j] > limits_.upper[j]) {
+      std::ostringstream s;
+      s << where << ": joint " << model_.joints[j].name << " = " << q[j] << " outside its limits [" << limits_.lower[j]
+        << ", " << limits_.upper[j] << "]";
+      throw GuardError(s.str());
+    }
+  }
+  const auto frames = model_.frames(q);
+  const Eigen::Vector3d tcp = (frames.back() * model_.tool).translation();
+  if (!limits_.workspace.contains(tcp))
+    throw GuardError(where + ": TCP at " + vec3(tcp) + " outside the workspace " + limits_.workspace.str());
+  if (!limits_.workspace.contains(frames.back().translation()))
+    throw GuardError(where + ": flange at " + vec3(frames.back().translation()) + " outside the workspace " +
+                     limits_.workspace.str());
+}
+
+void MotionGuard::check_trajectory(const JointTrajectory& traj, const JointVector& current) const {
+  if (traj.q.empty() || traj.q.size() != traj.t.size())
+    throw GuardError("trajectory is empty or its times and positions differ in number");
+  if (traj.t.front() != 0) throw GuardError("trajectory must start at t = 0");
+  if (current.size() != model_.dof() || !current.allFinite())
+    throw GuardError("the arm's current joint state is unknown");
+  const double dev = (traj.q.front() - current).cwiseAbs().maxCoeff();
+  if (dev > limits_.max_start_deviation) {
+    std::ostringstream s;
+    s << "trajectory starts " << dev << " rad away from the arm's current state (allowed "
+      << limits_.max_start_deviation << ")";
+    throw GuardError(s.str());
+  }
+  for (std::size_t k = 0; k < traj.q.size(); ++k) {
+    const std::string where = "sample " + std::to_string(k);
+    if (k > 0) {
+      const double dt = traj.t[k] - traj.t[k - 1];
+      if (!(dt > 0) || !std::isfinite(dt)) throw GuardError(where + ": time does not increase");
+      if (dt > limits_.max_sample_interval + 1e-12) throw GuardError(where + ": samples are too far apart in time");
+    }
+    check_configuration(traj.q[k], where);
+    if (k > 0) {  // between samples: the controller moves (near-)linearly in joint space
+      const JointVector& a = traj.q[k - 1];
+      const JointVector& b = traj.q[k];
+      const int sub = static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / kWorkspaceCheckStep));
+      for (int i = 1; i < sub; ++i) check_configuration(a + (b - a) * (static_cast<double>(i) / sub), where);
+    }
+  }
+  JointVector pv, pa;
+  trajectory_peaks(traj, pv, pa);
+  for (int j = 0; j < model_.dof(); ++j) {
+    std::ostringstream s;
+    if (pv[j] > limits_.max_velocity[j] * (1 + limits_.rate_tolerance)) {
+      s << "joint " << model_.joints[j].name << " would move at " << pv[j] << " /s, over its limit "
+        << limits_.max_velocity[j];
+      throw GuardError(s.str());
+    }
+    if (pa[j] > limits_.max_acceleration[j] * (1 + limits_.rate_tolerance)) {
+      s << "joint " << model_.joints[j].name << " would accelerate at " << pa[j] << " /s^2, over its limit "
+        << limits_.max_acceleration[j];
+      throw GuardError(s.str());
+    }
+  }
+}
+
+void MotionGuard::check_gripper(const GripperCommand& c) const {
+  const GripperLimits& g = limits_.gripper;
+  auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+  std::ostringstream s;
+  if (!in(c.width, g.min_width, g.max_width))
+    s << "gripper width " << c.width << " m outside [" << g.min_width << ", " << g.max_width << "]";
+  else if (!in(c.speed, g.min_speed, g.max_speed))
+    s << "gripper speed " << c.speed << " m/s outside [" << g.min_speed << ", " << g.max_speed << "]";
+  else if (!in(c.force, g.min_force, g.max_force))
+    s << "gripper force " << c.force << " N outside [" << g.min_force << ", " << g.max_force << "]";
+  if (!s.str().empty()) throw GuardError(s.str());
+}
+
+void MotionGuard::check_pose(const Eigen::Isometry3d& tcp, const std::string& what) const {
+  if (!limits_.workspace.contains(tcp.translation()))
+    throw GuardError(what + " at " + vec3(tcp.translation()) + " is outside the workspace " + limits_.workspace.str());
+}
+
+}  // namespace graspflow::arms

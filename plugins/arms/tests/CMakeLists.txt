@@ -1,0 +1,1 @@
+graspflow_add_test(arms_kinematics_test SOURCES kinematics_test.cpp LIBS graspflow_arms_lib LABELS arms)
