@@ -14,7 +14,7 @@ target_link_libraries(graspflow_sim_world PUBLIC graspflow_sdk mujoco::mujoco ${
 set_target_properties(graspflow_sim_world PROPERTIES CXX_VISIBILITY_PRESET hidden)
 graspflow_warnings(graspflow_sim_world)
 
-graspflow_add_plugin(sim SOURCES src/plugin.cpp src/sensor_node.cpp src/cameras.cpp src/tof.cpp src/grasp_outcome.cpp
+graspflow_add_plugin(sim SOURCES src/plugin.cpp src/sensor_node.cpp src/cameras.cpp src/tof.cpp src/grasp_outcome.cpp src/view_stats.cpp
                      LIBS graspflow_sim_world)
 
 if(GRASPFLOW_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)

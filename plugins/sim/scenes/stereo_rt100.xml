@@ -21,9 +21,9 @@
     <texture name="speckle" type="cube" file="speckle.png"/>
     <material name="speckle_cube" texture="speckle" specular="0.05"/>
     <material name="speckle_cylinder" texture="speckle" rgba="0.9 0.75 0.6 1" specular="0.05"/>
-    <!-- builtin checker = 2 x 2 squares per texture: texuniform repeat 12.5 per metre -> 40 mm squares -->
+    <!-- texuniform repeat 25 on a plane gives 40 mm squares (measured in a top view) -->
     <texture name="board" type="2d" builtin="checker" rgb1="0.05 0.05 0.05" rgb2="0.95 0.95 0.95" width="64" height="64"/>
-    <material name="board" texture="board" texrepeat="12.5 12.5" texuniform="true"/>
+    <material name="board" texture="board" texrepeat="25 25" texuniform="true"/>
     <texture name="table" type="2d" builtin="flat" rgb1="0.55 0.5 0.45" mark="random" random="0.05" markrgb="0.4 0.37 0.33"
              width="256" height="256"/>
     <material name="table" texture="table" texrepeat="4 4"/>

@@ -21,7 +21,7 @@ RenderRequest request_for(const SensorNode& node, const Eigen::Isometry3d& pose,
   r.width = w;
   r.height = h;
   r.fovy_deg = fovy;
-  r.segmentation = true;
+  r.segmentation = node.masks();
   return r;
 }
 
@@ -38,7 +38,6 @@ Contract RgbdCamera::describe() {
   c.param<double>("rgb_noise", 0.0, "colour noise, 1 sigma in grey levels").at_least(0);
   c.param<double>("min_range", 0.5, "nearest valid depth, m (Kinect v2 datasheet: 0.5)").at_least(0);
   c.param<double>("max_range", 4.5, "farthest valid depth, m (Kinect v2 datasheet: 4.5)").at_least(0);
-  c.param<bool>("visibility", true, "compute each object's visible fraction (one extra render per object in view)");
   return c;
 }
 
@@ -55,7 +54,7 @@ void RgbdCamera::process(NodeContext& ctx) {
   RenderOutput out;
   renderer_->render(data_.get(), req, out);
   const CameraModel cam = camera_model_from_fovy(width(), height(), fovy_deg());
-  GroundTruth gt = ground_truth(req, out, cam, p.get<bool>("visibility"));
+  GroundTruth gt = ground_truth(req, out, cam);
 
   auto rng = frame_rng(ctx);
   add_image_noise(out.bgr, p.get<double>("rgb_noise"), rng);
@@ -82,7 +81,6 @@ Contract MonoCamera::describe() {
   declare_common(c, 640, 480, 30.0, "camera");
   c.param<std::string>("encoding", "mono8", "output encoding").one_of({"mono8", "bgr8"});
   c.param<double>("noise", 0.0, "image noise, 1 sigma in grey levels").at_least(0);
-  c.param<bool>("visibility", true, "compute each object's visible fraction (one extra render per object in view)");
   return c;
 }
 
@@ -99,7 +97,7 @@ void MonoCamera::process(NodeContext& ctx) {
   RenderOutput out;
   renderer_->render(data_.get(), req, out);
   const CameraModel cam = camera_model_from_fovy(width(), height(), fovy_deg());
-  GroundTruth gt = ground_truth(req, out, cam, p.get<bool>("visibility"));
+  GroundTruth gt = ground_truth(req, out, cam);
   cv::Mat image = out.bgr;
   const std::string encoding = p.get<std::string>("encoding");
   if (encoding == "mono8") cv::cvtColor(out.bgr, image, cv::COLOR_BGR2GRAY);
@@ -121,7 +119,6 @@ Contract StereoCamera::describe() {
   c.param<double>("baseline", 0.10, "distance between the two optical centres, m").range(1e-4, 10);
   c.param<std::int64_t>("supersample", 3, "sub-pixels per pixel side, area-averaged: sensor-like sub-pixel edges").range(1, 8);
   c.param<double>("noise", 0.0, "image noise, 1 sigma in grey levels, independent per view").at_least(0);
-  c.param<bool>("visibility", true, "compute each object's visible fraction (one extra render per object in view)");
   return c;
 }
 
@@ -159,7 +156,7 @@ void StereoCamera::process(NodeContext& ctx) {
   left_req.color = false;
   RenderOutput left;
   renderer_->render(data_.get(), left_req, left);
-  GroundTruth gt = ground_truth(left_req, left, cam, p.get<bool>("visibility"));
+  GroundTruth gt = ground_truth(left_req, left, cam);
 
   auto rng = frame_rng(ctx);
   add_image_noise(left_grey, p.get<double>("noise"), rng);

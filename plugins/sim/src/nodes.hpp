@@ -74,4 +74,11 @@ class GraspOutcome : public Node {
   bool decided_ = false;
 };
 
+// Sink: per-frame metrics of a sim view (objects in view, visible fraction, valid depth/points).
+class ViewStats : public Node {
+ public:
+  static Contract describe();
+  void process(NodeContext& ctx) override;
+};
+
 }  // namespace graspflow::sim

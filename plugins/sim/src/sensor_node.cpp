@@ -37,6 +37,8 @@ void SensorNode::declare_common(Contract& c, int width, int height, double fps, 
   c.param<double>("pose_jitter", 0.0, "world randomisation: +- metres added to free objects' x and y").at_least(0);
   c.param<double>("yaw_jitter", 0.0, "world randomisation: +- degrees of free objects' rotation about z").range(0, 180);
   c.param<double>("light_jitter", 0.0, "world randomisation: lights' diffuse intensity scaled by 1 +- this").range(0, 1);
+  c.param<bool>("masks", true, "render a segmentation for the ground truth's masks, boxes and visibility; false: poses only (faster)");
+  c.param<bool>("visibility", true, "compute each object's visible fraction (one more render per object in view)");
   c.param<std::string>("frame_id", "", "optical frame name of the outputs; empty: <node>_optical");
 }
 
@@ -96,6 +98,8 @@ void SensorNode::start_sensor(NodeContext& ctx, int render_w, int render_h) {
   height_ = int(p.get<std::int64_t>("height"));
   period_ns_ = std::llround(1e9 / p.get<double>("fps"));
   frame_id_ = p.get<std::string>("frame_id");
+  masks_ = p.get<bool>("masks");
+  visibility_ = masks_ && p.get<bool>("visibility");
   if (frame_id_.empty()) frame_id_ = ctx.node_name() + "_optical";
   data_ = world_->make_data();
   try {
@@ -131,8 +135,7 @@ std::mt19937_64 SensorNode::frame_rng(const NodeContext& ctx) const {
   return std::mt19937_64(seq);
 }
 
-GroundTruth SensorNode::ground_truth(const RenderRequest& request, const RenderOutput& out, const CameraModel& camera,
-                                     bool visibility) const {
+GroundTruth SensorNode::ground_truth(const RenderRequest& request, const RenderOutput& out, const CameraModel& camera) const {
   GroundTruthInput in;
   in.world = world_.get();
   in.data = data_.get();
@@ -141,7 +144,7 @@ GroundTruth SensorNode::ground_truth(const RenderRequest& request, const RenderO
   in.segment = out.segment;
   in.sensor_frame = frame_id_;
   std::vector<int> unoccluded;
-  if (visibility) {
+  if (visibility_) {
     const auto visible = objects_in_view(*world_, data_.get(), request.world_T_optical, camera);
     std::vector<std::vector<int>> sets;
     for (int i : visible) sets.push_back(world_->objects()[std::size_t(i)].geoms);

@@ -45,8 +45,12 @@ class SensorNode : public Node {
   std::mt19937_64 frame_rng(const NodeContext& ctx) const;
 
   // Ground truth for a view rendered with segmentation just before (same request).
-  GroundTruth ground_truth(const RenderRequest& request, const RenderOutput& out, const CameraModel& camera,
-                           bool visibility) const;
+  GroundTruth ground_truth(const RenderRequest& request, const RenderOutput& out, const CameraModel& camera) const;
+
+ public:
+  bool masks() const { return masks_; }
+
+ protected:
 
   std::string type_;
   std::shared_ptr<World> world_;
@@ -60,6 +64,7 @@ class SensorNode : public Node {
   int width_ = 0, height_ = 0;
   std::int64_t period_ns_ = 0;
   std::string frame_id_;
+  bool masks_ = true, visibility_ = true;
 };
 
 // Adds zero-mean Gaussian noise of `sigma` grey levels to an 8-bit image.

@@ -22,7 +22,6 @@ Contract TofCamera::describe() {
   c.param<double>("min_amplitude", 200.0, "returns weaker than this are invalid (NaN)").at_least(0);
   c.param<double>("modulation_mhz", 30.0, "modulation frequency (30 MHz: 5 m non-ambiguous range)").range(1, 1000);
   c.param<std::int64_t>("supersample", 3, "sub-pixels per pixel side; mixed pixels at depth edges need >= 2").range(1, 8);
-  c.param<bool>("visibility", true, "compute each object's visible fraction (one extra render per object in view)");
   return c;
 }
 
@@ -58,10 +57,10 @@ void TofCamera::process(NodeContext& ctx) {
   native.width = width();
   native.height = height();
   native.color = native.depth = false;
-  native.segmentation = true;
+  native.segmentation = masks();
   RenderOutput seg;
-  renderer_->render(data_.get(), native, seg);
-  GroundTruth gt = ground_truth(native, seg, cam, ctx.params().get<bool>("visibility"));
+  if (masks()) renderer_->render(data_.get(), native, seg);
+  GroundTruth gt = ground_truth(native, seg, cam);
   gt.sensor_frame = frame_id();
 
   cv::Mat albedo;

@@ -8,7 +8,7 @@
 //   NNNNNN.txt         darknet/YOLO labels: class cx cy w h (normalised), objects >= --min-visible
 // and classes.txt (one object id per line: the YOLO class index is the line number).
 //
-//   graspflow_sim_dataset --scene plugins/sim/scenes/ur5_kinect.xml --camera kinect --count 100 \
+//   graspflow_sim_dataset --scene plugins/sim/scenes/ur5_kinect.xml --camera kinect --count 100
 //       --seed 1 --pose-jitter 0.05 --yaw-jitter 180 --light-jitter 0.3 --out /tmp/ur5_set
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -43,7 +43,7 @@ void progress(int done, int total) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Writes N labelled frames (images, depth, JSON ground truth, YOLO labels) of a sim cell"};
-  std::string scene, camera = "kinect", node_type = "sim_rgbd_camera", out_dir, plugin_dir;
+  std::string scene, camera = "kinect", node_type = "sim_rgbd_camera", out_dir, plugin_dir, encoding = "mono8";
   int count = 10, width = 0, height = 0;
   std::int64_t seed = 0;
   double pose_jitter = 0, yaw_jitter = 0, light_jitter = 0, noise = 0, rgb_noise = 0, settle = 0.0, min_visible = 0.2;
@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   app.add_option("--rgb-noise", rgb_noise, "colour noise sigma, grey levels (RGB-D)");
   app.add_option("--settle", settle, "simulated seconds before the frame is taken (objects come to rest)");
   app.add_option("--min-visible", min_visible, "visible fraction an object needs for a YOLO label")->capture_default_str();
+  app.add_option("--encoding", encoding, "mono camera image encoding: mono8 or bgr8")->capture_default_str();
   app.add_option("--plugin-path", plugin_dir, "directory of libgraspflow_sim.so (default: the search path)");
   app.add_option("--out", out_dir, "output directory")->required();
   CLI11_PARSE(app, argc, argv);
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
                          ", noise: " + std::to_string(noise) + ", fps: " + std::to_string(fps) +
                          ", count: " + std::to_string(settle > 0 ? 2 : 1);
     if (rgbd) params += ", rgb_noise: " + std::to_string(rgb_noise);
+    else params += ", encoding: " + encoding;
     if (width > 0) params += ", width: " + std::to_string(width);
     if (height > 0) params += ", height: " + std::to_string(height);
     runner.params(params + "}");

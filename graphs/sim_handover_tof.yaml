@@ -1,0 +1,11 @@
+graph: sim_handover_tof
+description: The handover cell's rigidly mounted SR4000 ToF (176x144, ~30 fps) and mono lab camera, watching the moving hand
+nodes:
+  tof: {type: sim_tof_camera, params: {scene: ../plugins/sim/scenes/handover.xml, camera: tof}}
+  lab: {type: sim_mono_camera, params: {scene: ../plugins/sim/scenes/handover.xml, camera: lab_camera}}
+  tof_view: {type: sim_view_stats, params: {prefix: "tof."}}
+  lab_view: {type: sim_view_stats, params: {prefix: "lab."}}
+edges:
+  - tof.ground_truth -> tof_view.ground_truth
+  - tof.cloud -> tof_view.cloud
+  - lab.ground_truth -> lab_view.ground_truth

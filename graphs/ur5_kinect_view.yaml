@@ -1,0 +1,8 @@
+graph: ur5_kinect_view
+description: Renders the ur5_kinect cell with the simulated Kinect v2 (RGB, metric depth, ground truth) and records what it sees
+nodes:
+  kinect: {type: sim_rgbd_camera, params: {scene: ../plugins/sim/scenes/ur5_kinect.xml, camera: kinect}}
+  view: {type: sim_view_stats, params: {prefix: "kinect."}}
+edges:
+  - kinect.ground_truth -> view.ground_truth
+  - kinect.depth -> view.depth

@@ -1,0 +1,123 @@
+<!-- binpick_ur10e cell (seed 003): UR10e + OnRobot RG6 over a bin of screws, a lighter and a
+     marker pen lying at random; an intermediate station (a clean dark plate, where a picked part
+     is re-detected) and a placing pattern (a block with a 3 x 4 grid of holes: screws go in
+     upright).
+
+     Camera: IDS UI-5480CP (2560x1920, 2.2 um pixels) with a 12 mm lens, so
+     fovy = 2 atan(1920 * 2.2 um / 2 / 12 mm) = 19.96 deg; the scene renders it at 640x480
+     (same field of view). It is eye-in-hand: mounted on tool0, which stands in for the arm's
+     flange at the "shot" pose 0.85 m above the bin floor (the whole bin in view) until the arm
+     model is included (move the mocap body, e.g. 6 cm along y for the two-shot depth). Object poses here are one fixed random
+     draw; the nodes' pose_jitter / yaw_jitter / seed parameters randomise them further. -->
+<mujoco model="binpick_ur10e">
+  <compiler angle="degree" texturedir="textures"/>
+  <option timestep="0.002"/>
+  <statistic extent="1" center="0.5 0 0.8"/>
+  <visual>
+    <global offwidth="640" offheight="480"/>
+    <quality offsamples="0"/>
+    <map znear="0.05" zfar="10"/>
+    <headlight ambient="0.3 0.3 0.3" diffuse="0.2 0.2 0.2" specular="0 0 0"/>
+  </visual>
+  <asset>
+    <material name="steel" rgba="0.62 0.64 0.66 1" specular="0.6" shininess="0.6"/>
+    <material name="lighter" rgba="0.85 0.1 0.1 1" specular="0.3"/>
+    <material name="pen_body" rgba="0.95 0.95 0.92 1" specular="0.2"/>
+    <material name="pen_cap" rgba="0.05 0.1 0.6 1" specular="0.2"/>
+    <material name="bin" rgba="0.2 0.35 0.55 1"/>
+    <material name="station" rgba="0.08 0.08 0.08 1"/>
+    <material name="pattern" rgba="0.9 0.9 0.88 1"/>
+    <material name="hole" rgba="0.02 0.02 0.02 1"/>
+    <texture name="table" type="2d" builtin="flat" rgb1="0.6 0.6 0.58" mark="random" random="0.04" markrgb="0.45 0.45 0.43"
+             width="256" height="256"/>
+    <material name="table" texture="table" texrepeat="4 4"/>
+    <material name="floor" rgba="0.35 0.35 0.37 1"/>
+    <material name="dark" rgba="0.15 0.15 0.17 1"/>
+  </asset>
+  <worldbody>
+    <light name="ceiling" pos="0.5 -0.1 2.5" dir="0 0 -1" diffuse="0.55 0.55 0.55" specular="0.2 0.2 0.2" castshadow="false"/>
+    <geom name="floor" type="plane" size="4 4 0.1" material="floor"/>
+    <body name="work_table" pos="0.4 0 0">
+      <geom name="table_top" type="box" pos="0 0 0.78" size="0.6 0.7 0.02" material="table"/>
+      <geom type="box" pos="0 0 0.38" size="0.05 0.05 0.38" material="dark"/>
+    </body>
+
+    <!-- ARM ATTACH POINT: the UR10e base on the table. Include the UR10e + RG6 model from
+         plugins/arms/models/ here and mount the camera on its flange (see tool0 below). -->
+    <body name="ur10e_base" pos="0 0 0.8"/>
+
+    <!-- the bin: inner 0.36 x 0.26 m, 8 cm walls, floor top at z = 0.81 -->
+    <body name="bin" pos="0.6 -0.25 0.8">
+      <geom name="bin_floor" type="box" pos="0 0 0.005" size="0.19 0.14 0.005" material="bin"/>
+      <geom type="box" pos="0.185 0 0.045" size="0.005 0.14 0.035" material="bin"/>
+      <geom type="box" pos="-0.185 0 0.045" size="0.005 0.14 0.035" material="bin"/>
+      <geom type="box" pos="0 0.135 0.045" size="0.19 0.005 0.035" material="bin"/>
+      <geom type="box" pos="0 -0.135 0.045" size="0.19 0.005 0.035" material="bin"/>
+    </body>
+    <!-- intermediate station: a dark plate where a part is released and detected again -->
+    <geom name="station" type="box" pos="0.6 0.12 0.805" size="0.08 0.08 0.005" material="station"/>
+    <!-- placing pattern: 3 x 4 holes, 30 mm pitch -->
+    <body name="pattern" pos="0.35 0.4 0.8">
+      <geom name="pattern_block" type="box" pos="0 0 0.01" size="0.07 0.055 0.01" material="pattern"/>
+      <geom name="hole_00" type="cylinder" pos="-0.045 -0.030 0.0201" size="0.0055 0.0001" material="hole" contype="0" conaffinity="0"/>
+      <geom name="hole_01" type="cylinder" pos="-0.015 -0.030 0.0201" size="0.0055 0.0001" material="hole" contype="0" conaffinity="0"/>
+      <geom name="hole_02" type="cylinder" pos="0.015 -0.030 0.0201" size="0.0055 0.0001" material="hole" contype="0" conaffinity="0"/>
+      <geom name="hole_03" type="cylinder" pos="0.045 -0.030 0.0201" size="0.0055 0.0001" material="hole" contype="0" conaffinity="0"/>
+      <geom name="hole_10" type="cylinder" pos="-0.045 0.000 0.0201" size="0.0055 0.0001" material="hole" contype="0" conaffinity="0"/>
+      <geom name="hole_11" type="cylinder" pos="-0.015 0.000 0.0201" size="0.0055 0.0001" material="hole" contype="0" conaffinity="0"/>
+      <geom name="hole_12" type="cylinder" pos="0.015 0.000 0.0201" size="0.0055 0.0001" material="hole" contype="0" conaffinity="0"/>
+      <geom name="hole_13" type="cylinder" pos="0.045 0.000 0.0201" size="0.0055 0.0001" material="hole" contype="0" conaffinity="0"/>
+      <geom name="hole_20" type="cylinder" pos="-0.045 0.030 0.0201" size="0.0055 0.0001" material="hole" contype="0" conaffinity="0"/>
+      <geom name="hole_21" type="cylinder" pos="-0.015 0.030 0.0201" size="0.0055 0.0001" material="hole" contype="0" conaffinity="0"/>
+      <geom name="hole_22" type="cylinder" pos="0.015 0.030 0.0201" size="0.0055 0.0001" material="hole" contype="0" conaffinity="0"/>
+      <geom name="hole_23" type="cylinder" pos="0.045 0.030 0.0201" size="0.0055 0.0001" material="hole" contype="0" conaffinity="0"/>
+    </body>
+
+    <!-- eye-in-hand camera on tool0 (z down) at the shot pose above the bin -->
+    <body name="tool0" mocap="true" pos="0.6 -0.25 1.66" euler="180 0 0">
+      <geom type="cylinder" size="0.03 0.02" pos="0 0 -0.02" material="dark" contype="0" conaffinity="0"/>
+      <camera name="eye_in_hand" pos="0 0 0" xyaxes="1 0 0 0 -1 0" fovy="19.96"/>
+    </body>
+
+    <body name="obj_screw_0" pos="0.532 -0.243 0.8175" euler="0 0 -47">
+      <freejoint/>
+      <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
+      <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
+    </body>
+    <body name="obj_screw_1" pos="0.627 -0.230 0.8175" euler="0 0 -156">
+      <freejoint/>
+      <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
+      <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
+    </body>
+    <body name="obj_screw_2" pos="0.473 -0.196 0.8175" euler="0 0 -87">
+      <freejoint/>
+      <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
+      <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
+    </body>
+    <body name="obj_screw_3" pos="0.531 -0.171 0.8175" euler="0 0 -11">
+      <freejoint/>
+      <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
+      <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
+    </body>
+    <body name="obj_screw_4" pos="0.687 -0.254 0.8175" euler="0 0 50">
+      <freejoint/>
+      <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
+      <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
+    </body>
+    <body name="obj_screw_5" pos="0.509 -0.228 0.8175" euler="0 0 132">
+      <freejoint/>
+      <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
+      <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
+    </body>
+    <body name="obj_lighter" pos="0.540 -0.200 0.8235" euler="0 0 8">
+      <freejoint/>
+      <geom type="box" size="0.04 0.0125 0.0065" material="lighter" mass="0.02"/>
+      <geom type="box" pos="0.043 0 0" size="0.004 0.011 0.006" material="steel" mass="0.003"/>
+    </body>
+    <body name="obj_marker" pos="0.670 -0.290 0.8205" euler="0 0 87">
+      <freejoint/>
+      <geom type="cylinder" fromto="-0.06 0 0 0.045 0 0" size="0.009" material="pen_body" mass="0.012"/>
+      <geom type="cylinder" fromto="0.045 0 0 0.07 0 0" size="0.0095" material="pen_cap" mass="0.003"/>
+    </body>
+  </worldbody>
+</mujoco>
