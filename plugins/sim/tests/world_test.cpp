@@ -1,0 +1,85 @@
+// World: one instance per scene per graph, one clock, states of past timestamps from the history,
+// scripted mocap motion, seeded randomisation; sensor mounts (body, rig).
+#include <gtest/gtest.h>
+
+#include "sim_test_util.hpp"
+#include "world.hpp"
+
+namespace gs = graspflow::sim;
+using sim_test::scene;
+
+TEST(SimWorld, OneInstancePerSceneAndScopeWhileInUse) {
+  const std::string file = scene("ur5_kinect.xml");
+  auto a = gs::World::acquire("graph@1", file, {});
+  auto b = gs::World::acquire("graph@1", file, {});
+  auto other_graph = gs::World::acquire("graph@2", file, {});
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_NE(a.get(), other_graph.get());
+  gs::WorldOptions jittered;
+  jittered.pose_jitter_m = 0.01;
+  EXPECT_THROW(gs::World::acquire("graph@1", file, jittered), gs::SimError);
+  EXPECT_THROW(gs::World("no/such/scene.xml"), gs::SimError);
+}
+
+TEST(SimWorld, PastTimestampsSeeTheirOwnStateAndTheHandFollowsItsWaypoints) {
+  gs::World world(scene("handover.xml"));
+  const int box = world.body_id("obj_box");
+  auto d = world.make_data();
+  world.state_at(0, d.get());
+  const Eigen::Vector3d start = world.body_pose(d.get(), box).translation();
+  world.state_at(5'000'000'000, d.get());  // waypoint 2 at t = 5 s: hand at (0.60, -0.03, 1.02)
+  const Eigen::Vector3d at5 = world.body_pose(d.get(), box).translation();
+  EXPECT_NEAR((at5 - start).x(), -0.05, 0.005);
+  EXPECT_NEAR((at5 - start).y(), -0.08, 0.005);
+  EXPECT_NEAR((at5 - start).z(), 0.04, 0.005);
+  // A lagging sensor asking for t = 2 s after the clock reached 5 s gets the state of 2 s, the
+  // same as a world that only ever went to 2 s.
+  world.state_at(2'000'000'000, d.get());
+  gs::World fresh(scene("handover.xml"));
+  auto f = fresh.make_data();
+  fresh.state_at(2'000'000'000, f.get());
+  EXPECT_EQ(world.body_pose(d.get(), box).translation(), fresh.body_pose(f.get(), box).translation());
+  EXPECT_DOUBLE_EQ(d->time, 2.0);
+}
+
+TEST(SimWorld, RandomisationIsSeeded) {
+  auto pose_of = [](std::uint64_t seed) {
+    gs::WorldOptions o;
+    o.seed = seed;
+    o.pose_jitter_m = 0.05;
+    o.yaw_jitter_deg = 90;
+    gs::World world(scene("ur5_kinect.xml"), o);
+    auto d = world.make_data();
+    world.state_at(0, d.get());
+    return world.body_pose(d.get(), world.body_id("obj_wood_cube")).matrix().eval();
+  };
+  EXPECT_EQ(pose_of(3), pose_of(3));
+  EXPECT_GT((pose_of(3) - pose_of(4)).norm(), 1e-3);
+  const Eigen::Vector3d jitter = pose_of(3).block<3, 1>(0, 3) - Eigen::Vector3d(0.4, 0.2, 0.22);
+  EXPECT_LE(std::abs(jitter.x()), 0.05);
+  EXPECT_LE(std::abs(jitter.y()), 0.05);
+}
+
+TEST(SimMounts, EyeInHandBodyMountEqualsTheFlangeCameraAndTheRigKeepsItsBaseline) {
+  auto pose = [](const std::string& type, const std::string& file, const std::string& mount) {
+    auto runner = sim_test::plugin_node(type);
+    runner.params("{scene: '" + scene(file) + "', " + mount + ", count: 1, width: 64, height: 48, masks: false}");
+    const auto r = runner.run();
+    EXPECT_TRUE(r.ok) << r.error;
+    return runner.outputs("sensor_pose").at(0).get<Eigen::Isometry3d>();
+  };
+  // tool0 looks down (z down); its camera eye_in_hand is the same optical frame.
+  const auto on_body = pose("sim_mono_camera", "binpick_ur10e.xml", "body: tool0, fovy: 19.96");
+  const auto on_camera = pose("sim_mono_camera", "binpick_ur10e.xml", "camera: eye_in_hand");
+  EXPECT_LT((on_body.matrix() - on_camera.matrix()).norm(), 1e-6);
+  EXPECT_LT((on_body.linear().col(2) - Eigen::Vector3d(0, 0, -1)).norm(), 1e-6);
+  // An offset moves the sensor in the mount's frame: 5 cm along the optical axis = 5 cm down.
+  const auto offset = pose("sim_mono_camera", "binpick_ur10e.xml", "body: tool0, fovy: 19.96, offset: [0, 0, 0.05, 0, 0, 0]");
+  EXPECT_NEAR(on_body.translation().z() - offset.translation().z(), 0.05, 1e-9);
+  // Handover rig: the ToF sits 6 cm to the right of the lab camera, axes parallel.
+  const auto lab = pose("sim_mono_camera", "handover.xml", "camera: lab_camera");
+  const auto tof = pose("sim_tof_camera", "handover.xml", "camera: tof");
+  const Eigen::Isometry3d lab_T_tof = lab.inverse() * tof;
+  EXPECT_LT((lab_T_tof.translation() - Eigen::Vector3d(0.06, 0, 0)).norm(), 1e-6);
+  EXPECT_LT((lab_T_tof.linear() - Eigen::Matrix3d::Identity()).norm(), 1e-6);
+}
