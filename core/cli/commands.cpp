@@ -49,6 +49,9 @@ std::string param_type_name(ParamType t) { return to_string(t); }
 }  // namespace
 
 int cmd_run(const Common& common, const RunArgs& args) {
+  // From the start: Ctrl-C while plugins load must not kill the process without a report.
+  std::signal(SIGINT, on_sigint);
+  std::signal(SIGTERM, on_sigint);
   PluginRegistry registry;
   if (!load_plugins(common, registry)) return kFailed;
   LoadedGraph g;
@@ -69,9 +72,6 @@ int cmd_run(const Common& common, const RunArgs& args) {
       std::fflush(stdout);
       progress_shown = true;
     };
-  g_interrupt = 0;
-  std::signal(SIGINT, on_sigint);
-  std::signal(SIGTERM, on_sigint);
   RunResult r = run_graph(*g.model, opt);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);

@@ -1,13 +1,44 @@
 // graspflow: run, validate, inspect and benchmark graspflow graphs.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <boost/filesystem.hpp>
 #include <iostream>
+#include <set>
 
 #include "commands.hpp"
 
+namespace {
+
+// Verbs that plugins add (e.g. `graspflow train-views`) are executables named graspflow-VERB next
+// to this one, like git's subcommands. Returns only if there is no such executable.
+void dispatch_external_verb(int argc, char** argv, const std::set<std::string>& builtin) {
+  int i = 1;
+  while (i < argc && argv[i][0] == '-') i += std::string(argv[i]) == "--plugin-path" ? 2 : 1;
+  if (i >= argc || builtin.count(argv[i])) return;
+  boost::system::error_code ec;
+  const auto dir = boost::dll::program_location(ec).parent_path();
+  if (ec) return;
+  const std::string exe = (dir / ("graspflow-" + std::string(argv[i]))).string();
+  if (access(exe.c_str(), X_OK) != 0) return;
+  std::vector<char*> args{const_cast<char*>(exe.c_str())};
+  for (int k = 1; k < argc; ++k)
+    if (k != i) args.push_back(argv[k]);
+  args.push_back(nullptr);
+  execv(exe.c_str(), args.data());
+  std::cerr << "graspflow: error: cannot run " << exe << "\n";
+  std::exit(3);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace graspflow::cli;
+  dispatch_external_verb(argc, argv, {"run", "validate", "plugins", "dot", "bench"});
   CLI::App app{"graspflow: perception graphs for robot grasping.\n"
-               "Exit codes: 0 ok, 1 invalid graph, 2 usage error, 3 run failed, 130 interrupted."};
+               "Exit codes: 0 ok, 1 invalid graph, 2 usage error, 3 run failed, 130 interrupted.\n"
+               "Plugins may add verbs as executables named graspflow-VERB next to this one (e.g. train-views)."};
   app.require_subcommand(1);
   Common common;
   app.add_option("--plugin-path", common.plugin_paths,

@@ -170,8 +170,9 @@ class Scheduler {
   void poll_interrupt() {
     if (!opt_.interrupt) return;
     const int v = opt_.interrupt->load();
-    if (v >= 1 && !interrupted_) {
+    if (v >= 1) {
       interrupted_ = true;
+      // A source that is running now is finished on a later poll, once its invocation is done.
       for (NodeRt& n : nodes_)
         if (n.source && !n.finished && !n.running) finish(n);
     }

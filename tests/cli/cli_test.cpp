@@ -176,6 +176,18 @@ TEST(Cli, BenchPrintsASpeedupTable) {
   EXPECT_NE(r.out.find("1.00x"), std::string::npos) << r.out;
 }
 
+TEST(Cli, UnknownVerbsRunTheMatchingExecutableNextToTheCli) {
+  const std::string cli_path = GRASPFLOW_CLI;
+  const std::string verb_exe = cli_path.substr(0, cli_path.rfind('/')) + "/graspflow-cli-test-verb";
+  std::ofstream(verb_exe) << "#!/bin/sh\necho \"verb got: $*\"\n";
+  ASSERT_EQ(std::system(("chmod +x " + verb_exe).c_str()), 0);
+  const Result r = cli("cli-test-verb one two", false);
+  std::remove(verb_exe.c_str());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "verb got: one two\n");
+  EXPECT_EQ(cli("cli-test-verb one", false).code, 2) << "gone again: a usage error";
+}
+
 TEST(Cli, SigintDrainsStopsEveryNodeAndExits130) {
   const std::string stop_file = tmp("sigint_stop.txt"), report = tmp("sigint.json");
   std::remove(stop_file.c_str());
@@ -193,7 +205,7 @@ edges: [src.value -> rec.in]
           report.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
