@@ -1,1 +1,8 @@
+# Loopback fakes of the UR controller and the Robotiq URCap socket (127.0.0.1 only).
+add_library(graspflow_arms_fakes STATIC fakes/fake_ur.cpp)
+target_include_directories(graspflow_arms_fakes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(graspflow_arms_fakes PUBLIC graspflow_arms_lib)
+graspflow_warnings(graspflow_arms_fakes)
+
 graspflow_add_test(arms_kinematics_test SOURCES kinematics_test.cpp LIBS graspflow_arms_lib LABELS arms)
+graspflow_add_test(arms_protocol_test SOURCES protocol_test.cpp LIBS graspflow_arms_fakes LABELS arms)

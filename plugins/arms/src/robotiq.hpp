@@ -1,0 +1,56 @@
+// Robotiq 2F-85 through the Robotiq Gripper URCap's socket server on the UR controller
+// (port 63352). ASCII lines: "SET <VAR> <value>" answered "ack", "GET <VAR>" answered
+// "<VAR> <value>". Variables (Robotiq 2F-85 instruction manual, register map): ACT activate,
+// GTO go to, POS position request / actual position (0 open ... 255 closed), SPE speed and FOR
+// force (0..255), STA status (0 reset, 1 activating, 3 active), OBJ object detection
+// (0 moving, 1 stopped on an object while opening, 2 stopped on an object while closing,
+// 3 at the requested position, no object), PRE the position request echo.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "arm_backend.hpp"
+
+namespace graspflow::arms {
+
+class TcpConnection;
+
+struct RobotiqConfig {
+  double stroke = 0.085;  // m, fully open (2F-85)
+  // POS at which the fingers touch: the reference drivers calibrate it near 227-230; linear in between.
+  int closed_pos = 230;
+  double min_speed = 0.02, max_speed = 0.15;  // m/s at SPE 0 and 255 (2F-85 datasheet)
+  double min_force = 20, max_force = 235;     // N at FOR 0 and 255 (2F-85 datasheet)
+  double poll_interval = 0.02;                // s between GET polls
+};
+
+class RobotiqSocket {
+ public:
+  RobotiqSocket(const std::string& host, std::uint16_t port, double timeout_s, RobotiqConfig config = {});
+  ~RobotiqSocket();
+  // SET ACT 1 unless STA already reports 3, then waits for STA 3 and sets GTO 1.
+  void activate(double timeout_s);
+  // SET SPE, SET FOR, SET POS, SET GTO 1: the new request starts the motion.
+  void move(const GripperCommand& cmd);
+  // Waits for PRE to echo the request, then for OBJ to leave 0 (moving).
+  void wait(double timeout_s);
+  GripperStatus status();
+  void stop() noexcept;  // SET GTO 0: the fingers stop where they are
+
+  int width_to_pos(double width) const;
+  double pos_to_width(int pos) const;
+  int speed_to_byte(double speed) const;
+  int force_to_byte(double force) const;
+
+ private:
+  void set(const std::string& var, int value);
+  int get(const std::string& var);
+  std::unique_ptr<TcpConnection> conn_;
+  RobotiqConfig cfg_;
+  double timeout_s_;
+  int requested_ = -1;
+};
+
+}  // namespace graspflow::arms

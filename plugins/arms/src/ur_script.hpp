@@ -1,0 +1,26 @@
+// URScript programs for the controller's secondary interface (port 30002): a program is sent
+// as one complete `def ... end` block, which the controller runs once it has all of it
+// (Universal Robots, "The URScript Programming Language").
+#pragma once
+
+#include <string>
+
+#include "trajectory.hpp"
+
+namespace graspflow::arms {
+
+struct ServoSettings {
+  // servoj(q, a, v, t, lookahead_time, gain): a and v are unused by the controller; t is the
+  // time to the sample; lookahead 0.03-0.2 s smooths the tracking; gain 100-2000.
+  double lookahead_time = 0.1;
+  double gain = 300;
+  double stop_deceleration = 2.0;  // rad/s^2 for the closing stopj
+};
+
+// One servoj per trajectory sample after the first (which is where the arm already is), each
+// with t = the time since the previous sample, then stopj. Numbers with 6 decimals.
+std::string motion_program(const JointTrajectory& traj, const std::string& name, const ServoSettings& servo = {});
+// A complete program that only decelerates the joints to rest.
+std::string stop_program(double deceleration);
+
+}  // namespace graspflow::arms
