@@ -2,6 +2,8 @@
 // at the true metric depth; ground truth agrees; bad parameters give clear errors.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <opencv2/imgproc.hpp>
 
 #include "graspflow/types/ground_truth.hpp"
@@ -76,11 +78,27 @@ TEST(SimRgbdCamera, WoodCubeCentreAndDepthMatchItsTruePose) {
     if ((c - expected).norm() < best) best = (c - expected).norm(), measured = c, area = stats.at<int>(i, cv::CC_STAT_AREA);
   }
   EXPECT_LT(best, 0.5) << "measured " << measured.transpose() << " expected " << expected.transpose();
+  // Tighter: the rasteriser fills the pixels whose centres lie inside the projected square, so
+  // the region's centroid is the mean of those centres (catches a half-pixel convention error,
+  // which the 0.5 px bound alone could miss).
+  double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+  for (double dx : {-0.025, 0.025})
+    for (double dy : {-0.025, 0.025}) {
+      const Eigen::Vector2d c =
+          project(t.world_T_optical.inverse() * (t.world_T_cube * Eigen::Vector3d(dx, dy, 0.025)));
+      u0 = std::min(u0, c.x()), u1 = std::max(u1, c.x()), v0 = std::min(v0, c.y()), v1 = std::max(v1, c.y());
+    }
+  const Eigen::Vector2d raster(0.5 * (std::ceil(u0) + std::ceil(u1) - 1), 0.5 * (std::ceil(v0) + std::ceil(v1) - 1));
+  EXPECT_LT((measured - raster).norm(), 0.05) << "measured " << measured.transpose() << " raster " << raster.transpose();
   const double side_px = kF * 0.05 / top.z();
   EXPECT_NEAR(area, side_px * side_px, 0.1 * side_px * side_px);
 
   const int u = int(std::lround(expected.x())), v = int(std::lround(expected.y()));
-  EXPECT_LT(std::abs(depth.depth.at<float>(v, u) - top.z()), 0.001);
+  const double depth_error = std::abs(depth.depth.at<float>(v, u) - top.z());
+  EXPECT_LT(depth_error, 0.001);
+  RecordProperty("centre_error_px", std::to_string(best));
+  RecordProperty("depth_error_mm", std::to_string(depth_error * 1000));
+  std::printf("wood cube: centre error %.4f px, depth error %.4f mm at %.4f m\n", best, depth_error * 1000, top.z());
 
   // The wood texture is there: brownish (R > G > B) and not flat.
   cv::Scalar mean, stddev;

@@ -2,6 +2,8 @@
 // f B / Z; the rows agree (rectified); the Triclops-like defaults hold on the stereo_rt100 cell.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <opencv2/imgproc.hpp>
 
 #include "graspflow/types/ground_truth.hpp"
@@ -63,6 +65,7 @@ TEST(SimStereoCamera, DisparityOfKnownPointsIsFocalTimesBaselineOverDepth) {
     const Eigen::Vector2d l = blob_near(left.mat, expected_left), rr = blob_near(right.mat, expected_right);
     const double d = K.fx * baseline / p.z();
     EXPECT_NEAR(l.x() - rr.x(), d, 0.5) << name << " at Z = " << p.z();
+    std::printf("%s: Z %.3f m, measured disparity %.3f px, f B / Z %.3f px\n", name, p.z(), l.x() - rr.x(), d);
     EXPECT_NEAR(l.y(), rr.y(), 0.5) << name;  // rectified: same row
     EXPECT_LT((l - expected_left).norm(), 0.5) << name;
     // The true-disparity output agrees at the blob centre.

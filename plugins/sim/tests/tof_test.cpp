@@ -1,6 +1,8 @@
 // sim_tof_camera: SR4000 geometry, noise statistics, mixed pixels at depth edges, origin offset.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -101,6 +103,7 @@ TEST(SimTofCamera, TableResidualsFollowTheNoiseModel) {
     }
   ASSERT_GT(n, 15000);
   const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  std::printf("table residual / sigma: mean %.3f, sd %.3f over %d points\n", mean, sd, n);
   EXPECT_NEAR(mean, 0.0, 0.05);
   EXPECT_NEAR(sd, 1.0, 0.1);  // within the noise of the true plane, and the noise is really there
   EXPECT_LT(outliers, 5);
@@ -123,6 +126,7 @@ TEST(SimTofCamera, MixedPixelsAppearAtDepthEdgesOnlyWithSubpixelMixing) {
     return std::make_pair(flying, elsewhere);
   };
   const auto mixed = count_flying(run_tof(", white_noise: 0, amplitude_noise: 0, supersample: 3"));
+  std::printf("mixed pixels at the box edge: %d (supersample 3)\n", mixed.first);
   EXPECT_GT(mixed.first, 20);
   EXPECT_EQ(mixed.second, 0);
   const auto sharp = count_flying(run_tof(", white_noise: 0, amplitude_noise: 0, supersample: 1"));
