@@ -2,12 +2,14 @@
 # arm sink nodes (the plugin). Debian: libboost-dev (Asio, header-only).
 add_library(graspflow_arms_lib STATIC
   src/robot_model.cpp src/ik.cpp src/trajectory.cpp src/safety.cpp src/arm_backend.cpp
-  src/tcp.cpp src/rtde.cpp src/ur_script.cpp src/robotiq.cpp src/ur_backend.cpp)
+  src/tcp.cpp src/rtde.cpp src/ur_script.cpp src/robotiq.cpp src/ur_backend.cpp src/pick_sequence.cpp)
 # PIC: linked into the plugin .so and into other plugins (the simulator's arm backend).
 set_target_properties(graspflow_arms_lib PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden)
 target_include_directories(graspflow_arms_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(graspflow_arms_lib PUBLIC graspflow_sdk Threads::Threads)
 graspflow_warnings(graspflow_arms_lib)
+
+graspflow_add_plugin(arms SOURCES src/ur5_robotiq_sink.cpp LIBS graspflow_arms_lib)
 
 if(GRASPFLOW_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
   add_subdirectory(tests)

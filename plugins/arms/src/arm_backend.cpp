@@ -43,7 +43,7 @@ void ArmBackend::move_to(const JointVector& q, double speed_scale, double period
     const JointState s = joint_state();
     if (s.q.size() != q.size()) throw GuardError("joint target has the wrong number of joints");
     const auto& l = guard_.limits();
-    traj = time_parameterize({s.q, q}, l.max_velocity * speed_scale, l.max_acceleration * speed_scale, period);
+    traj = guard_.fit({s.q, q}, s.q, l.max_velocity * speed_scale, l.max_acceleration * speed_scale, period);
   });
   execute(traj);
 }

@@ -99,12 +99,28 @@ void MotionGuard::check_trajectory(const JointTrajectory& traj, const JointVecto
     if (pv[j] > limits_.max_velocity[j] * (1 + limits_.rate_tolerance)) {
       s << "joint " << model_.joints[j].name << " would move at " << pv[j] << " /s, over its limit "
         << limits_.max_velocity[j];
-      throw GuardError(s.str());
+      throw RateLimitError(s.str());
     }
     if (pa[j] > limits_.max_acceleration[j] * (1 + limits_.rate_tolerance)) {
       s << "joint " << model_.joints[j].name << " would accelerate at " << pa[j] << " /s^2, over its limit "
         << limits_.max_acceleration[j];
-      throw GuardError(s.str());
+      throw RateLimitError(s.str());
+    }
+  }
+}
+
+JointTrajectory MotionGuard::fit(const std::vector<JointVector>& path, const JointVector& current,
+                                 const JointVector& vmax, const JointVector& amax, double period) const {
+  // Sampled corners between path segments add accelerations the trapezoid does not see; they
+  // shrink with the speed, so a slower time law always passes eventually.
+  double scale = 1.0;
+  for (int attempt = 0;; ++attempt, scale *= 0.5) {
+    JointTrajectory traj = time_parameterize(path, vmax * scale, amax * scale, period);
+    try {
+      check_trajectory(traj, current);
+      return traj;
+    } catch (const RateLimitError&) {
+      if (attempt >= 7) throw;
     }
   }
 }

@@ -18,6 +18,11 @@ class GuardError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+// A trajectory that would be fine slower: a velocity or acceleration limit is exceeded.
+class RateLimitError : public GuardError {
+ public:
+  using GuardError::GuardError;
+};
 
 // Axis-aligned box in the robot base frame.
 struct Workspace {
@@ -63,6 +68,11 @@ class MotionGuard {
   // Throws GuardError naming the sample, joint and value when any check fails.
   void check_trajectory(const JointTrajectory& traj, const JointVector& current) const;
   void check_gripper(const GripperCommand& cmd) const;
+  // The time law of `path` at the largest speed scale (1, 1/2, 1/4, ... at most 8 tries) of
+  // vmax/amax whose samples the guard accepts from `current`. Throws the guard's error when the
+  // path itself is refused, or the last RateLimitError.
+  JointTrajectory fit(const std::vector<JointVector>& path, const JointVector& current, const JointVector& vmax,
+                      const JointVector& amax, double period) const;
   // Throws GuardError when a TCP pose lies outside the workspace.
   void check_pose(const Eigen::Isometry3d& tcp, const std::string& what) const;
 

@@ -6,3 +6,5 @@ graspflow_warnings(graspflow_arms_fakes)
 
 graspflow_add_test(arms_kinematics_test SOURCES kinematics_test.cpp LIBS graspflow_arms_lib LABELS arms)
 graspflow_add_test(arms_protocol_test SOURCES protocol_test.cpp LIBS graspflow_arms_fakes LABELS arms)
+graspflow_add_test(arms_sink_test SOURCES sink_test.cpp LIBS graspflow_arms_fakes LABELS arms)
+add_dependencies(arms_sink_test graspflow_arms)
