@@ -14,3 +14,11 @@ graspflow_add_plugin(arms SOURCES src/ur5_robotiq_sink.cpp LIBS graspflow_arms_l
 if(GRASPFLOW_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
   add_subdirectory(tests)
 endif()
+
+if(GRASPFLOW_BUILD_BENCHMARKS)
+  # The top level finds benchmark after the plugins are added.
+  find_package(benchmark REQUIRED)
+  add_executable(arms_ik_bench bench/ik_bench.cpp)
+  target_link_libraries(arms_ik_bench PRIVATE graspflow_arms_lib benchmark::benchmark)
+  graspflow_warnings(arms_ik_bench)
+endif()
