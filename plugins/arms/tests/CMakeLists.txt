@@ -8,3 +8,9 @@ graspflow_add_test(arms_kinematics_test SOURCES kinematics_test.cpp LIBS graspfl
 graspflow_add_test(arms_protocol_test SOURCES protocol_test.cpp LIBS graspflow_arms_fakes LABELS arms)
 graspflow_add_test(arms_sink_test SOURCES sink_test.cpp LIBS graspflow_arms_fakes LABELS arms)
 add_dependencies(arms_sink_test graspflow_arms)
+
+# MJCF models against the DH models (Debian libmujoco-dev).
+find_package(mujoco QUIET)
+if(mujoco_FOUND)
+  graspflow_add_test(arms_mjcf_test SOURCES mjcf_test.cpp LIBS graspflow_arms_lib mujoco::mujoco LABELS arms)
+endif()
