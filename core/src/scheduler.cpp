@@ -35,6 +35,11 @@ std::string edge_key(const GraphModel& g, const EdgeModel& e) {
          g.nodes[e.to].name + "." + g.nodes[e.to].contract().inputs()[e.to_port].name;
 }
 
+std::uint64_t next_run_id() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
+}
+
 class Scheduler {
  public:
   Scheduler(const GraphModel& g, const RunOptions& o) : g_(g), opt_(o) {
@@ -96,8 +101,10 @@ class Scheduler {
         n.instance = n.m->entry->type->create();
         if (!n.instance) throw std::runtime_error("the node factory returned nothing");
         if (opt_.on_create) opt_.on_create(*n.m, *n.instance);
-        TaskContext ctx(g_, n, nullptr, stopping_);
+        std::vector<std::pair<std::string, double>> recorded;
+        TaskContext ctx(g_, n, nullptr, stopping_, run_id_, &recorded);
         n.instance->start(ctx);
+        merge_metrics(recorded);
         n.started = true;
       } catch (const std::exception& e) {
         failed_ = describe(n) + " failed to start: " + e.what();
@@ -111,9 +118,11 @@ class Scheduler {
     for (int idx : g_.topo_order) {  // sources first: stop producing before consumers go
       NodeRt& n = nodes_[idx];
       if (!n.started) continue;
+      std::vector<std::pair<std::string, double>> recorded;
       try {
-        TaskContext ctx(g_, n, nullptr, stopping_);
+        TaskContext ctx(g_, n, nullptr, stopping_, run_id_, &recorded);
         n.instance->stop(ctx);
+        merge_metrics(recorded);
       } catch (const std::exception& e) {
         const std::string msg = describe(n) + " failed to stop: " + e.what();
         spdlog::error("{}", msg);
@@ -405,7 +414,7 @@ class Scheduler {
   // ------------------------------------------------------------ running one invocation
   void execute(Task& task) {
     NodeRt& n = *task.node;
-    TaskContext ctx(g_, n, &task, stopping_);
+    TaskContext ctx(g_, n, &task, stopping_, run_id_);
     if (task.skip) return;
     const auto t0 = Clock::now();
     try {
@@ -426,13 +435,7 @@ class Scheduler {
     ++n.invocations;
     if (task.skip) ++n.skipped;
     else n.latency.add(task.latency_ns);
-    for (auto& [name, v] : task.metrics) {
-      MetricStats& m = metrics_[name];
-      m.min = m.count ? std::min(m.min, v) : v;
-      m.max = m.count ? std::max(m.max, v) : v;
-      ++m.count;
-      m.sum += v;
-    }
+    merge_metrics(task.metrics);
     if (!task.error.empty()) {
       ++n.errors;
       const std::string msg = describe(n) + " failed at timestamp " + std::to_string(task.ts) + ": " + task.error;
@@ -472,6 +475,16 @@ class Scheduler {
     n.last_ts = task.ts;
     n.last_tickets.assign(task.tickets.begin(), task.tickets.end());
     if (n.source && frame_limit_reached(n)) finish(n);
+  }
+
+  void merge_metrics(const std::vector<std::pair<std::string, double>>& recorded) {
+    for (const auto& [name, v] : recorded) {
+      MetricStats& m = metrics_[name];
+      m.min = m.count ? std::min(m.min, v) : v;
+      m.max = m.count ? std::max(m.max, v) : v;
+      ++m.count;
+      m.sum += v;
+    }
   }
 
   void push(EdgeRt& e, const Packet& p, const Tickets& tickets) {
@@ -516,6 +529,7 @@ class Scheduler {
   }
 
   std::atomic<bool> stopping_{false};
+  const std::uint64_t run_id_ = next_run_id();
   const GraphModel& g_;
   const RunOptions& opt_;
   int threads_ = 1, max_in_flight_ = 4;

@@ -78,8 +78,10 @@ struct NodeRt {
 
 class TaskContext final : public NodeContext {
  public:
-  TaskContext(const GraphModel& g, NodeRt& n, Task* task, const std::atomic<bool>& stopping)
-      : g_(g), n_(n), task_(task), stopping_(stopping) {
+  // `metrics` collects what start()/stop() record (no task then).
+  TaskContext(const GraphModel& g, NodeRt& n, Task* task, const std::atomic<bool>& stopping, std::uint64_t run_id,
+              std::vector<std::pair<std::string, double>>* metrics = nullptr)
+      : g_(g), n_(n), task_(task), stopping_(stopping), run_id_(run_id), lifecycle_metrics_(metrics) {
     if (task_) {
       ts_ = task_->ts;
       task_->outputs.assign(n_.out_edges.size(), Packet());
@@ -90,6 +92,7 @@ class TaskContext final : public NodeContext {
   const std::string& graph_name() const override { return g_.name; }
   const Params& params() const override { return n_.m->params; }
   const FrameTree& frames() const override { return g_.frames; }
+  std::uint64_t run_id() const override { return run_id_; }
   std::string resolve_path(const std::string& path) const override {
     boost::filesystem::path p(path);
     if (p.is_absolute() || path.empty()) return path;
@@ -138,6 +141,7 @@ class TaskContext final : public NodeContext {
 
   void record(std::string_view metric, double value) override {
     if (task_) task_->metrics.emplace_back(std::string(metric), value);
+    else if (lifecycle_metrics_) lifecycle_metrics_->emplace_back(std::string(metric), value);
   }
   void log(LogLevel level, std::string_view message) override {
     const auto lvl = level == LogLevel::Debug  ? spdlog::level::debug
@@ -152,6 +156,8 @@ class TaskContext final : public NodeContext {
   NodeRt& n_;
   Task* task_;
   const std::atomic<bool>& stopping_;
+  std::uint64_t run_id_;
+  std::vector<std::pair<std::string, double>>* lifecycle_metrics_;
   Timestamp ts_ = 0;
   bool closed_ = false;
   Packet empty_;

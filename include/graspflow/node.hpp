@@ -44,6 +44,9 @@ class NodeContext {
   virtual const std::string& graph_name() const = 0;
   virtual const Params& params() const = 0;
   virtual const FrameTree& frames() const = 0;
+  // Unique within the process for each run of a graph: shared state between the nodes of one
+  // run (e.g. one simulated world) is keyed on it.
+  virtual std::uint64_t run_id() const = 0;
   // A path from a parameter, resolved against the directory of the graph file that declared
   // this node (absolute paths are returned unchanged).
   virtual std::string resolve_path(const std::string& path) const = 0;
@@ -82,7 +85,8 @@ class NodeContext {
   // nodes should return early.
   virtual bool stop_requested() const = 0;
 
-  // A named metric, aggregated over the run (count/mean/min/max) in the run report.
+  // A named metric, aggregated over the run (count/mean/min/max) in the run report. Also allowed
+  // in stop(), e.g. for an outcome decided when the run ends.
   virtual void record(std::string_view metric, double value) = 0;
   virtual void log(LogLevel level, std::string_view message) = 0;
 };

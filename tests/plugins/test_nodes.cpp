@@ -135,6 +135,7 @@ class Record : public gf::Node {
     ctx.record(ctx.params().get<std::string>("metric") + "_checksum", static_cast<double>(checksum_));
   }
   void stop(gf::NodeContext& ctx) override {
+    ctx.record(ctx.params().get<std::string>("metric") + "_seen", static_cast<double>(seen_));
     const std::string path = ctx.params().get<std::string>("stop_file");
     if (!path.empty()) std::ofstream(path) << seen_ << "\n";
   }

@@ -31,6 +31,23 @@ edges: [src.value -> f.in, f.out -> rec.in]
   EXPECT_EQ(r.report.nodes.at("f").latency.count, 100);
   EXPECT_EQ(r.report.edges.at("src.value -> f.in").pushed, 100);
   EXPECT_EQ(r.report.end_to_end.count, 100);
+  EXPECT_DOUBLE_EQ(metric(r, "value_seen").max, 100) << "metrics recorded in stop() reach the report";
+}
+
+TEST(Scheduler, EachRunHasItsOwnRunId) {
+  class RunIdProbe : public Node {
+   public:
+    static Contract describe() { return Contract("records its run id"); }
+    void start(NodeContext& ctx) override { ctx.record("run_id", static_cast<double>(ctx.run_id())); }
+    void process(NodeContext& ctx) override { ctx.close(); }
+  };
+  PluginRegistry reg;
+  reg.add_builtin(NodeType{"probe", &RunIdProbe::describe, &create_node<RunIdProbe>});
+  auto g = load_graph_text("graph: ids\nnodes: {p: {type: probe}}\nedges: []\n", "<test>", reg);
+  ASSERT_TRUE(g.ok());
+  const auto a = run_graph(*g.model), b = run_graph(*g.model);
+  ASSERT_TRUE(a.ok && b.ok);
+  EXPECT_NE(a.report.metrics.at("run_id").max, b.report.metrics.at("run_id").max);
 }
 
 // A diamond with a join, a back edge and uneven work: the recorded sequence (checksum) must not

@@ -24,6 +24,7 @@ struct GroundTruth {
   std::vector<GroundTruthObject> objects;
   std::string sensor_frame;
   std::string world_frame = "world";
+  Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();  // the sensor's optical frame in the world
 };
 
 }  // namespace graspflow
