@@ -60,13 +60,16 @@ if(GRASPFLOW_BUILD_TESTS)
   include(cmake/GraspflowTesting.cmake)
 endif()
 
+if(GRASPFLOW_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
 add_subdirectory(core)
 add_subdirectory(plugins)
 if(GRASPFLOW_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(GRASPFLOW_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
   add_subdirectory(tests/bench)
 endif()
 

@@ -102,7 +102,7 @@ class Scheduler {
         if (!n.instance) throw std::runtime_error("the node factory returned nothing");
         if (opt_.on_create) opt_.on_create(*n.m, *n.instance);
         std::vector<std::pair<std::string, double>> recorded;
-        TaskContext ctx(g_, n, nullptr, stopping_, run_id_, &recorded);
+        TaskContext ctx(g_, n, nullptr, stopping_, run_id_, &opt_.on_log, &recorded);
         n.instance->start(ctx);
         merge_metrics(recorded);
         n.started = true;
@@ -120,7 +120,7 @@ class Scheduler {
       if (!n.started) continue;
       std::vector<std::pair<std::string, double>> recorded;
       try {
-        TaskContext ctx(g_, n, nullptr, stopping_, run_id_, &recorded);
+        TaskContext ctx(g_, n, nullptr, stopping_, run_id_, &opt_.on_log, &recorded);
         n.instance->stop(ctx);
         merge_metrics(recorded);
       } catch (const std::exception& e) {
@@ -414,7 +414,7 @@ class Scheduler {
   // ------------------------------------------------------------ running one invocation
   void execute(Task& task) {
     NodeRt& n = *task.node;
-    TaskContext ctx(g_, n, &task, stopping_, run_id_);
+    TaskContext ctx(g_, n, &task, stopping_, run_id_, &opt_.on_log);
     if (task.skip) return;
     const auto t0 = Clock::now();
     try {

@@ -7,6 +7,8 @@
 #include <boost/filesystem.hpp>
 #include <chrono>
 #include <deque>
+#include <functional>
+#include <mutex>
 #include <memory>
 #include <string>
 #include <vector>
@@ -79,9 +81,10 @@ struct NodeRt {
 class TaskContext final : public NodeContext {
  public:
   // `metrics` collects what start()/stop() record (no task then).
+  using LogSink = std::function<void(const std::string&, LogLevel, const std::string&)>;
   TaskContext(const GraphModel& g, NodeRt& n, Task* task, const std::atomic<bool>& stopping, std::uint64_t run_id,
-              std::vector<std::pair<std::string, double>>* metrics = nullptr)
-      : g_(g), n_(n), task_(task), stopping_(stopping), run_id_(run_id), lifecycle_metrics_(metrics) {
+              const LogSink* log_sink, std::vector<std::pair<std::string, double>>* metrics = nullptr)
+      : g_(g), n_(n), task_(task), stopping_(stopping), run_id_(run_id), log_sink_(log_sink), lifecycle_metrics_(metrics) {
     if (task_) {
       ts_ = task_->ts;
       task_->outputs.assign(n_.out_edges.size(), Packet());
@@ -144,6 +147,12 @@ class TaskContext final : public NodeContext {
     else if (lifecycle_metrics_) lifecycle_metrics_->emplace_back(std::string(metric), value);
   }
   void log(LogLevel level, std::string_view message) override {
+    if (log_sink_ && *log_sink_) {
+      static std::mutex mu;  // log sinks need not be thread-safe
+      std::lock_guard<std::mutex> lock(mu);
+      (*log_sink_)(n_.m->name, level, std::string(message));
+      return;
+    }
     const auto lvl = level == LogLevel::Debug  ? spdlog::level::debug
                      : level == LogLevel::Info ? spdlog::level::info
                      : level == LogLevel::Warn ? spdlog::level::warn
@@ -157,6 +166,7 @@ class TaskContext final : public NodeContext {
   Task* task_;
   const std::atomic<bool>& stopping_;
   std::uint64_t run_id_;
+  const LogSink* log_sink_;
   std::vector<std::pair<std::string, double>>* lifecycle_metrics_;
   Timestamp ts_ = 0;
   bool closed_ = false;

@@ -47,6 +47,7 @@ struct NodeRunner::Impl {
   std::map<std::string, std::map<Timestamp, Packet>> pushed;
   std::vector<Timestamp> timestamps;
   std::map<std::string, std::vector<Packet>> outputs;
+  std::vector<LogLine> logs;
   std::vector<std::string> load_errors;
 };
 
@@ -134,7 +135,11 @@ RunResult NodeRunner::run() {
   }
   impl_->outputs.clear();
   for (const auto& out : c.outputs()) impl_->outputs[out.name];
+  impl_->logs.clear();
   RunOptions opt;
+  opt.on_log = [this](const std::string& node, LogLevel level, const std::string& message) {
+    if (node == "node") impl_->logs.push_back({level, message});
+  };
   opt.threads = impl_->threads;
   opt.frames = impl_->frames;
   opt.max_in_flight = 64;
@@ -149,6 +154,8 @@ RunResult NodeRunner::run() {
   };
   return run_graph(*g.model, opt);
 }
+
+const std::vector<NodeRunner::LogLine>& NodeRunner::logs() const { return impl_->logs; }
 
 const std::vector<Packet>& NodeRunner::outputs(const std::string& port) const {
   auto it = impl_->outputs.find(port);

@@ -168,6 +168,8 @@ struct RunOptions {
   const std::atomic<int>* interrupt = nullptr;  // 1: drain and stop; >=2: stop now
   // Called for every node instance after construction, before start() (harness, tools).
   std::function<void(const NodeModel&, Node&)> on_create;
+  // Receives every ctx.log() line (from any worker thread, serialised) instead of the console.
+  std::function<void(const std::string& node, LogLevel level, const std::string& message)> on_log;
   // Called about 4x a second from the thread that called run_graph (progress lines).
   std::function<void(std::int64_t frames, double wall_s)> on_progress;
 };

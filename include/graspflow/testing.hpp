@@ -51,6 +51,12 @@ class NodeRunner {
   // the generated graph is invalid (e.g. a bad parameter); a node failure is in the result.
   RunResult run();
 
+  struct LogLine {
+    LogLevel level;
+    std::string message;
+  };
+  // What the node under test logged during the last run().
+  const std::vector<LogLine>& logs() const;
   // Non-empty packets the node emitted on `port`, in order.
   const std::vector<Packet>& outputs(const std::string& port) const;
   const Contract& contract() const;

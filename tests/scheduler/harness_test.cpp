@@ -79,6 +79,26 @@ TEST(NodeRunner, ANodeFailureIsInTheResult) {
   EXPECT_EQ(runner.outputs("out").size(), 1u);
 }
 
+TEST(NodeRunner, CapturesWhatTheNodeLogs) {
+  class Talker : public Node {
+   public:
+    static Contract describe() {
+      Contract c("logs");
+      c.input<double>("in", "value");
+      return c;
+    }
+    void process(NodeContext& ctx) override {
+      ctx.log(LogLevel::Warn, "saw " + std::to_string(static_cast<int>(ctx.in<double>("in"))));
+    }
+  };
+  auto runner = testing::NodeRunner::of<Talker>("talker");
+  runner.push<double>("in", 4.0, 1).push<double>("in", 5.0, 2);
+  ASSERT_TRUE(runner.run().ok);
+  ASSERT_EQ(runner.logs().size(), 2u);
+  EXPECT_EQ(runner.logs()[1].message, "saw 5");
+  EXPECT_EQ(runner.logs()[1].level, LogLevel::Warn);
+}
+
 TEST(NodeRunner, RunsASourceForNFrames) {
   testing::NodeRunner runner("counter", {GRASPFLOW_TEST_PLUGIN_DIR});
   runner.params("{count: -1, step_ns: 5}").frames(4);
