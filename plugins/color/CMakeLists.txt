@@ -1,0 +1,11 @@
+add_library(graspflow_color_hsv STATIC src/hsv.cpp)
+target_include_directories(graspflow_color_hsv PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(graspflow_color_hsv PUBLIC opencv_core opencv_imgproc)
+graspflow_warnings(graspflow_color_hsv)
+
+graspflow_add_plugin(color SOURCES src/nodes.cpp LIBS graspflow_color_hsv)
+
+if(GRASPFLOW_BUILD_TESTS)
+  graspflow_add_test(color_test SOURCES tests/color_test.cpp LIBS graspflow_color_hsv LABELS color)
+  add_dependencies(color_test graspflow_color)
+endif()
