@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -65,7 +66,13 @@ int main(int argc, char** argv) {
   app.add_option("--threshold-fraction", cp.threshold_fraction, "T as a fraction of the maximum image dimension")
       ->capture_default_str()->check(CLI::Range(0.001, 1.0));
   app.add_flag("-q,--quiet", quiet, "No progress bar and no per-image lines");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // usage errors exit 2, as the graspflow CLI's do
+  }
+  // Failures are reported below in one line each; OpenCV's own log would repeat them.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
 
   try {
     if (!masks.empty() && masks.size() != images.size())
@@ -101,10 +108,11 @@ int main(int argc, char** argv) {
         else throw std::runtime_error("depth '" + depths[i] + "' must be 16-bit (mm) or 32-bit float (m)");
       }
       const rec::TrainingStep s = vc.add(t);
-      char line[512];
-      std::snprintf(line, sizeof line, "%3zu %-40s %-15s view %d  e %6.2f  T %.1f  %d features, %d inliers, %d added",
-                    i + 1, images[i].c_str(), rec::to_string(s.kind), s.view, s.error, s.threshold, s.features,
-                    s.inliers, s.added);
+      char line[512], e[32] = "     -";
+      if (s.matched_view >= 0) std::snprintf(e, sizeof e, "%6.2f", s.error);
+      std::snprintf(line, sizeof line, "%3zu %-40s %-15s view %d  e %s  T %.1f  %d features, %d inliers, %d added",
+                    i + 1, images[i].c_str(), rec::to_string(s.kind), s.view, e, s.threshold, s.features, s.inliers,
+                    s.added);
       lines.push_back(line);
     }
     if (bar) {
