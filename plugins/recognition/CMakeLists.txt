@@ -23,7 +23,7 @@ if(GRASPFLOW_BUILD_TESTS)
   target_include_directories(graspflow_recognition_testdata PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   target_link_libraries(graspflow_recognition_testdata PUBLIC graspflow_features_testdata opencv_imgproc opencv_imgcodecs)
   graspflow_warnings(graspflow_recognition_testdata)
-  foreach(t similarity clustering recognition model_io nodes)
+  foreach(t similarity clustering recognition model_io nodes graph)
     graspflow_add_test(recognition_${t}_test SOURCES tests/${t}_test.cpp
       LIBS graspflow_recognition_core graspflow_recognition_testdata LABELS recognition)
     add_dependencies(recognition_${t}_test graspflow_recognition graspflow-train-views)
