@@ -391,6 +391,19 @@ class Validator {
         if (!ins[p].optional && !connected(false, p) && !named_inputs_.count({nm.name, ins[p].name}))
           sink_.error(nm.loc, "node '" + nm.name + "': required input '" + ins[p].name + "' (" + ins[p].type.name() +
                                   ") is not connected");
+      // A node with inputs of which none is connected would run as a source that never ends.
+      bool any_input = false;
+      for (std::size_t p = 0; p < ins.size(); ++p) any_input = any_input || connected(false, p);
+      const bool all_optional = std::all_of(ins.begin(), ins.end(), [](const PortSpec& in) { return in.optional; });
+      if (!ins.empty() && all_optional && !any_input && !loose_inputs_.count(nm.name) &&
+          std::none_of(ins.begin(), ins.end(), [&](const PortSpec& in) { return named_inputs_.count({nm.name, in.name}); }))
+        sink_.error(nm.loc, "node '" + nm.name + "': none of its inputs is connected (inputs: " +
+                                join([&] {
+                                  std::vector<std::string> names;
+                                  for (const auto& in : ins) names.push_back(in.name);
+                                  return names;
+                                }()) +
+                                ")");
       const auto& outs = nm.contract().outputs();
       for (std::size_t p = 0; p < outs.size() && !loose_outputs_.count(nm.name); ++p)
         if (!connected(true, p) && !named_outputs_.count({nm.name, outs[p].name}))

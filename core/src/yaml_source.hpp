@@ -47,11 +47,6 @@ class DiagnosticSink {
   std::vector<Diagnostic> list;
 };
 
-// " (did you mean 'x'?)" or "".
-inline std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
-  const std::string best = closest_match(word, candidates);
-  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
-}
 
 inline std::string join(const std::vector<std::string>& items, const std::string& sep = ", ") {
   std::string out;

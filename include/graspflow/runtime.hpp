@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "graspflow/contract.hpp"
+#include "graspflow/did_you_mean.hpp"
 #include "graspflow/frames.hpp"
 #include "graspflow/node.hpp"
 #include "graspflow/plugin.hpp"
@@ -183,7 +184,5 @@ struct RunResult {
 
 RunResult run_graph(const GraphModel& graph, const RunOptions& options = {});
 
-// Levenshtein-based suggestion ("" when nothing is close), used for did-you-mean hints.
-std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
 
 }  // namespace graspflow

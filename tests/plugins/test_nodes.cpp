@@ -214,6 +214,18 @@ class ImageSink : public gf::Node {
   }
 };
 
+// Only optional inputs: at least one must be connected.
+class Maybe : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test sink: counts whatever arrives");
+    c.optional_input<std::int64_t>("x", "a value");
+    c.optional_input<std::int64_t>("y", "another value");
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override { ctx.record("maybe", ctx.has("x") + ctx.has("y")); }
+};
+
 // Emits a packet of the wrong type on its declared output (runtime type check test).
 class WrongType : public gf::Node {
  public:
@@ -232,4 +244,5 @@ GRASPFLOW_PLUGIN("test_nodes", "1.0.0", GRASPFLOW_NODE(Counter, "counter"), GRAS
                  GRASPFLOW_NODE(Affine, "affine"), GRASPFLOW_NODE(Sum, "sum"), GRASPFLOW_NODE(Accumulate, "accumulate"),
                  GRASPFLOW_NODE(Record, "record"), GRASPFLOW_NODE(Fail, "fail"),
                  GRASPFLOW_NODE(Configurable, "configurable"), GRASPFLOW_NODE(ImageSource, "image_source"),
-                 GRASPFLOW_NODE(ImageSink, "image_sink"), GRASPFLOW_NODE(WrongType, "wrong_type"))
+                 GRASPFLOW_NODE(ImageSink, "image_sink"), GRASPFLOW_NODE(WrongType, "wrong_type"),
+                 GRASPFLOW_NODE(Maybe, "maybe"))
