@@ -8,6 +8,7 @@
 #include <set>
 
 #include "commands.hpp"
+#include "graspflow/did_you_mean.hpp"
 
 namespace {
 
@@ -21,7 +22,17 @@ void dispatch_external_verb(int argc, char** argv, const std::set<std::string>& 
   const auto dir = boost::dll::program_location(ec).parent_path();
   if (ec) return;
   const std::string exe = (dir / ("graspflow-" + std::string(argv[i]))).string();
-  if (access(exe.c_str(), X_OK) != 0) return;
+  if (access(exe.c_str(), X_OK) != 0) {
+    std::vector<std::string> verbs(builtin.begin(), builtin.end());
+    std::cerr << "graspflow: error: unknown verb '" << argv[i] << "'" << graspflow::did_you_mean(argv[i], verbs)
+              << "; verbs: " << [&] {
+                   std::string all;
+                   for (const auto& v : verbs) all += (all.empty() ? "" : ", ") + v;
+                   return all;
+                 }()
+              << " (or an executable graspflow-VERB next to graspflow)\n";
+    std::exit(2);
+  }
   std::vector<char*> args{const_cast<char*>(exe.c_str())};
   for (int k = 1; k < argc; ++k)
     if (k != i) args.push_back(argv[k]);
@@ -40,6 +51,7 @@ int main(int argc, char** argv) {
                "Exit codes: 0 ok, 1 invalid graph, 2 usage error, 3 run failed, 130 interrupted.\n"
                "Plugins may add verbs as executables named graspflow-VERB next to this one (e.g. train-views)."};
   app.require_subcommand(1);
+  app.fallthrough();  // global options (--plugin-path) also after the verb
   Common common;
   app.add_option("--plugin-path", common.plugin_paths,
                  "Directory searched for plugins before GRASPFLOW_PLUGIN_PATH and the built-in paths (repeatable)")

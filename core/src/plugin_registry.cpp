@@ -21,6 +21,8 @@ struct PluginRegistry::Impl {
   std::map<std::string, Entry> entries;
   std::vector<std::string> libraries;
   std::vector<std::unique_ptr<NodeType>> builtin_types;
+  std::map<std::string, std::string> plugin_origin;  // plugin name -> library path
+  std::vector<std::string> shadowed;
 };
 
 PluginRegistry::PluginRegistry() : impl_(std::make_unique<Impl>()) {}
@@ -47,6 +49,13 @@ bool PluginRegistry::load_library(const std::string& path, std::vector<std::stri
     return false;
   }
   const PluginInfo& info = lib->get_alias<PluginInfoFn>("graspflow_plugin")();
+  // Another copy of a plugin already loaded (an installed one and a build tree's, say): the
+  // first in search order wins, as with PATH.
+  if (auto it = impl_->plugin_origin.find(info.name); it != impl_->plugin_origin.end()) {
+    impl_->shadowed.push_back(path + " (plugin '" + info.name + "' already loaded from " + it->second + ")");
+    return true;
+  }
+  impl_->plugin_origin[info.name] = path;
   bool ok = true;
   for (const NodeType& type : info.nodes) {
     if (auto it = impl_->entries.find(type.name); it != impl_->entries.end()) {
@@ -113,6 +122,8 @@ std::vector<std::string> PluginRegistry::type_names() const {
 }
 
 std::vector<std::string> PluginRegistry::libraries() const { return impl_->libraries; }
+
+std::vector<std::string> PluginRegistry::shadowed() const { return impl_->shadowed; }
 
 std::vector<std::string> plugin_search_path(const std::vector<std::string>& cli_paths) {
   std::vector<std::string> dirs(cli_paths.begin(), cli_paths.end());

@@ -16,7 +16,7 @@
 
 // Bump whenever a public header changes in a way that breaks binary compatibility
 // (layout of Packet, Contract, NodeContext, PluginInfo...).
-#define GRASPFLOW_ABI_VERSION 1
+#define GRASPFLOW_ABI_VERSION 2
 
 namespace graspflow {
 

@@ -62,6 +62,8 @@ class PluginRegistry {
   const Entry* find(const std::string& type_name) const;
   std::vector<std::string> type_names() const;  // sorted
   std::vector<std::string> libraries() const;   // loaded library paths
+  // Libraries skipped because a plugin of the same name was found earlier in the search path.
+  std::vector<std::string> shadowed() const;
 
  private:
   struct Impl;

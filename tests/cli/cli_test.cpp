@@ -61,9 +61,18 @@ TEST(Cli, EveryVerbHasHelp) {
 }
 
 TEST(Cli, UnknownVerbOrOptionIsAUsageError) {
+  const Result verb = cli("valdate x.yaml");
+  EXPECT_EQ(verb.code, 2);
+  EXPECT_NE(verb.err.find("unknown verb 'valdate' (did you mean 'validate'?)"), std::string::npos) << verb.err;
   EXPECT_EQ(cli("frobnicate").code, 2);
   EXPECT_EQ(cli("run --frames").code, 2);
   EXPECT_EQ(cli("run x.yaml --threads 0").code, 2);
+}
+
+TEST(Cli, PluginPathMayFollowTheVerb) {
+  const std::string good = write("good_after.yaml", kChain);
+  const Result r = cli("validate " + good + " --plugin-path " GRASPFLOW_TEST_PLUGIN_DIR, false);
+  EXPECT_EQ(r.code, 0) << r.err;
 }
 
 TEST(Cli, ValidateExitCodes) {
@@ -152,7 +161,7 @@ TEST(Cli, PluginsJsonListsEveryNodeWithPortsAndParams) {
 TEST(Cli, ABrokenPluginIsAnErrorNamingTheFile) {
   const Result r = cli("--plugin-path " GRASPFLOW_BROKEN_PLUGIN_DIR "/abi plugins", false);
   EXPECT_EQ(r.code, 3);
-  EXPECT_NE(r.err.find("libgraspflow_bad_abi.so: plugin ABI version 999, but this graspflow expects ABI version 1"),
+  EXPECT_NE(r.err.find("libgraspflow_bad_abi.so: plugin ABI version 999, but this graspflow expects ABI version 2"),
             std::string::npos)
       << r.err;
 }

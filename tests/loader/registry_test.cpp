@@ -21,7 +21,7 @@ TEST(Registry, LoadsTheTestPlugins) {
   r.load_directories({GRASPFLOW_TEST_PLUGIN_DIR}, errors);
   EXPECT_TRUE(errors.empty()) << joined(errors);
   for (const char* type : {"counter", "affine", "sum", "accumulate", "record", "fail", "configurable", "image_source",
-                           "image_sink", "passthrough", "wrong_type"}) {
+                           "image_sink", "passthrough", "wrong_type", "maybe"}) {
     const auto* e = r.find(type);
     ASSERT_NE(e, nullptr) << type;
     EXPECT_EQ(e->origin, kTestPlugin);
@@ -55,6 +55,20 @@ TEST(Registry, DuplicateNodeTypeNamesBothFiles) {
   // The first registration stays.
   ASSERT_NE(r.find("counter"), nullptr);
   EXPECT_EQ(r.find("counter")->origin, kTestPlugin);
+}
+
+TEST(Registry, ASecondCopyOfAPluginIsShadowedByTheFirstInSearchOrder) {
+  const std::string dir = ::testing::TempDir() + "registry_copy";
+  ASSERT_EQ(std::system(("mkdir -p " + dir + " && cp " + kTestPlugin + " " + dir + "/").c_str()), 0);
+  PluginRegistry r;
+  std::vector<std::string> errors;
+  r.load_directories({dir, GRASPFLOW_TEST_PLUGIN_DIR}, errors);
+  EXPECT_TRUE(errors.empty()) << joined(errors);
+  ASSERT_NE(r.find("counter"), nullptr);
+  EXPECT_EQ(r.find("counter")->origin, dir + "/libgraspflow_test_nodes.so") << "the first directory wins";
+  ASSERT_EQ(r.shadowed().size(), 1u);
+  EXPECT_EQ(r.shadowed()[0], kTestPlugin + " (plugin 'test_nodes' already loaded from " + dir +
+                                 "/libgraspflow_test_nodes.so)");
 }
 
 TEST(Registry, RefusesALibraryWithoutDescriptor) {
