@@ -13,11 +13,21 @@ struct ObjectPose {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // object in `ObjectPoses::frame_id`
   Eigen::Vector3d size = Eigen::Vector3d::Zero();          // bounding box extents, metres
   double confidence = 0;
+  // True when `pose` (and `size`) are metric 3D; false for image-plane results, where only the
+  // image fields below are set and `pose` is the identity.
+  bool metric = false;
   // Image evidence, when the pose came from an image (else pixel < 0).
   cv::Point2d pixel{-1, -1};
   double scale = 0, angle_deg = 0;
   cv::Rect2d box;
   int inliers = 0;
+  // Per matched model feature (recognisers that vote, seed 000 §II.D): the pixel where it puts the
+  // object centre and its depth relative to that centre in metres (NaN when the model has none).
+  struct Vote {
+    cv::Point2d centre;
+    double relative_depth = 0;
+  };
+  std::vector<Vote> votes;
 };
 
 struct ObjectPoses {

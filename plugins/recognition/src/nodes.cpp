@@ -106,6 +106,8 @@ class ViewClusterRecognizer : public gf::Node {
       o.angle_deg = r.angle_deg;
       o.box = r.bounds;
       o.inliers = static_cast<int>(r.hypothesis.inliers.size());
+      for (std::size_t i = 0; i < r.proposed_centres.size(); ++i)
+        o.votes.push_back({r.proposed_centres[i], i < r.relative_depths.size() ? r.relative_depths[i] : NAN});
       objects.objects.push_back(o);
       gf::Detection d;
       d.class_id = 0;
