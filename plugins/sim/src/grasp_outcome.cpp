@@ -13,7 +13,7 @@ Contract GraspOutcome::describe() {
   c.param<double>("hold_time", 1.0, "how long the object must stay lifted, s of simulation time").at_least(0);
   c.param<std::string>("metric", "grasp_success", "name of the run-report metric");
   c.param<double>("decide_at", 0.0,
-                  "simulation time (s) at which a missing lift is recorded as 0; 0: at stop (see README)").at_least(0);
+                  "simulation time (s) at which a missing lift is recorded as 0; 0: when the run stops").at_least(0);
   return c;
 }
 
@@ -56,8 +56,8 @@ void GraspOutcome::process(NodeContext& ctx) {
   if (decide_at > 0 && double(ctx.timestamp()) * 1e-9 >= decide_at) decide(ctx, false);
 }
 
-// Note: the scheduler currently drops metrics recorded from stop(); set decide_at for a 0 that
-// reaches the run report.
+// Metrics recorded in stop() reach the run report (node.hpp), so a run without a lift reports 0
+// when it ends, without a decide_at.
 void GraspOutcome::stop(NodeContext& ctx) { decide(ctx, !lifted_.empty()); }
 
 }  // namespace graspflow::sim

@@ -44,6 +44,7 @@ std::vector<int> objects_in_view(const World& world, const mjData* data, const E
 GroundTruth compute_ground_truth(const GroundTruthInput& in) {
   GroundTruth gt;
   gt.sensor_frame = in.sensor_frame;
+  gt.world_T_sensor = in.world_T_sensor;
   const World& world = *in.world;
   const auto& objects = world.objects();
   const auto& geom_object = world.geom_object();

@@ -57,8 +57,7 @@ void SensorNode::start_sensor(NodeContext& ctx, int render_w, int render_h) {
   options.light_jitter = p.get<double>("light_jitter");
   if (!options.randomised()) options.seed = 0;  // the seed then only drives sensor noise
   try {
-    world_ = World::acquire(ctx.graph_name() + "@" + std::to_string(reinterpret_cast<std::uintptr_t>(&ctx.frames())),
-                            scene, options);
+    world_ = World::acquire(World::scope_of(ctx.graph_name(), ctx.run_id()), scene, options);
   } catch (const SimError& e) {
     fail(ctx, "scene", e.what());
   }

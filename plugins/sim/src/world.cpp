@@ -12,7 +12,9 @@ namespace graspflow::sim {
 
 namespace {
 
-constexpr std::size_t kHistorySteps = 4096;  // 8 s at the scenes' 2 ms step: covers any sensor lag
+// 30 s at the scenes' 2 ms step: covers any sensor lag, also behind an arm that stepped a whole
+// pick ahead of the sensors (a few MB of positions).
+constexpr std::size_t kHistorySteps = 15000;
 
 [[noreturn]] void throw_mujoco_error(const char* message) {
   // MuJoCo's default handler calls exit(); a graph must fail with a message instead. MuJoCo's C
@@ -92,15 +94,34 @@ World::~World() {
   if (model_) mj_deleteModel(model_);
 }
 
-std::shared_ptr<World> World::acquire(const std::string& scope, const std::string& scene_file,
-                                      const WorldOptions& options) {
-  static std::mutex registry_mutex;
-  static std::map<std::pair<std::string, std::string>, std::weak_ptr<World>> registry;
+namespace {
+std::mutex registry_mutex;
+// One registry per process: this file is compiled into the shared libgraspflow_sim_world.so only.
+std::map<std::pair<std::string, std::string>, std::weak_ptr<World>> registry;
+
+std::weak_ptr<World>& registry_slot(const std::string& scope, const std::string& scene_file) {
   std::error_code ec;
   auto canonical = std::filesystem::weakly_canonical(scene_file, ec);
   const std::string key_path = ec ? scene_file : canonical.string();
+  for (auto it = registry.begin(); it != registry.end();)  // forget worlds whose run has ended
+    it = it->second.expired() ? registry.erase(it) : std::next(it);
+  return registry[{scope, key_path}];
+}
+}  // namespace
+
+std::shared_ptr<World> World::join(const std::string& scope, const std::string& scene_file) {
   std::lock_guard<std::mutex> lock(registry_mutex);
-  auto& slot = registry[{scope, key_path}];
+  auto& slot = registry_slot(scope, scene_file);
+  if (auto world = slot.lock()) return world;
+  auto world = std::make_shared<World>(scene_file, WorldOptions{});
+  slot = world;
+  return world;
+}
+
+std::shared_ptr<World> World::acquire(const std::string& scope, const std::string& scene_file,
+                                      const WorldOptions& options) {
+  std::lock_guard<std::mutex> lock(registry_mutex);
+  auto& slot = registry_slot(scope, scene_file);
   if (auto world = slot.lock()) {
     if (!(world->options() == options))
       throw SimError("scene '" + scene_file + "' is already in use in this graph with randomisation (" +
@@ -237,9 +258,36 @@ void World::record_state() {
   while (history_.size() > kHistorySteps) history_.pop_front();
 }
 
+int World::add_controller(Controller controller) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  controllers_[next_controller_] = std::move(controller);
+  return next_controller_++;
+}
+
+void World::remove_controller(int id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  controllers_.erase(id);
+}
+
+double World::time() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return double(step_) * timestep();
+}
+
+bool World::advance_until(const std::function<bool(const mjModel*, const mjData*)>& done, double max_seconds) {
+  const auto steps = std::int64_t(std::ceil(std::max(0.0, max_seconds) / timestep() - 1e-9));
+  for (std::int64_t i = 0; i < steps; ++i) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    step_to(step_ + 1);
+    if (done && done(model_, data_)) return true;
+  }
+  return false;
+}
+
 void World::step_to(std::int64_t step) {
   while (step_ < step) {
     apply_waypoints(step_ * timestep());
+    for (auto& [id, controller] : controllers_) controller(model_, data_, double(step_) * timestep());
     mj_step(model_, data_);
     ++step_;
     apply_waypoints(step_ * timestep());

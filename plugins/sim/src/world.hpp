@@ -2,8 +2,9 @@
 // with one physics clock. Simulation time is the packet timestamp (ns): a sensor asking for time t
 // advances the physics to t (if no other node did already) and renders the state at t.
 //
-// Part of the plugin-internal static library graspflow_sim_world, so later plugins (arms) and tests
-// reuse the same world, renderer and ground-truth code.
+// Part of the shared library graspflow_sim_world (lib/libgraspflow_sim_world.so): the sim plugin,
+// the arms plugin's sim backend and the tests load one copy of it, so they share one registry of
+// worlds and the sensors and the arm of a graph run see the same physics.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -11,21 +12,25 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <deque>
+#include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "sim_api.hpp"
+
 namespace graspflow::sim {
 
-class SimError : public std::runtime_error {
+class GRASPFLOW_SIM_API SimError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
 // Seeded randomisation of the initial state (same seed -> same world -> same frames).
-struct WorldOptions {
+struct GRASPFLOW_SIM_API WorldOptions {
   std::uint64_t seed = 0;
   double pose_jitter_m = 0;     // uniform +-jitter added to x and y of every free object
   double yaw_jitter_deg = 0;    // uniform +-jitter of every free object's rotation about world z
@@ -53,7 +58,7 @@ struct DataDeleter {
 };
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
-class World {
+class GRASPFLOW_SIM_API World {
  public:
   // Loads and compiles the MJCF file; throws SimError with MuJoCo's message.
   World(const std::string& scene_file, const WorldOptions& options = {});
@@ -66,6 +71,13 @@ class World {
   // two nodes ask for the same scene with different randomisation options.
   static std::shared_ptr<World> acquire(const std::string& scope, const std::string& scene_file,
                                         const WorldOptions& options);
+  // The world of `scene_file` within `scope` whatever its randomisation (an arm joins the world
+  // its sensors made; the scheduler starts sources first), or a new one without randomisation.
+  static std::shared_ptr<World> join(const std::string& scope, const std::string& scene_file);
+  // The registry scope of one graph run (ctx.run_id() is unique per run within the process).
+  static std::string scope_of(const std::string& graph_name, std::uint64_t run_id) {
+    return graph_name + "@" + std::to_string(run_id);
+  }
 
   const mjModel* model() const { return model_; }
   const std::string& scene_file() const { return scene_file_; }
@@ -88,6 +100,23 @@ class World {
     std::lock_guard<std::mutex> lock(mutex_);
     return fn(model_, data_);
   }
+
+  // A controller sets actuator controls (data->ctrl) before every physics step from the
+  // simulation time of that step. Whoever steps the world (a sensor asking for a later time, an
+  // arm waiting for its motion) runs every controller, under the world lock, so the physics is
+  // the same whichever node happened to step it. Returns an id for remove_controller.
+  using Controller = std::function<void(const mjModel*, mjData*, double time)>;
+  int add_controller(Controller controller);
+  void remove_controller(int id);
+
+  // Simulation time of the physics, s (the newest state; sensors may still render older ones).
+  double time();
+  // Steps the physics until done(model, data) holds after a step, or for at most max_seconds of
+  // simulation time; true when done. The lock is taken per step, so sensors on other threads
+  // render and step in between.
+  bool advance_until(const std::function<bool(const mjModel*, const mjData*)>& done, double max_seconds);
+  // Steps the physics forward by `seconds` of simulation time.
+  void advance(double seconds) { advance_until(nullptr, seconds); }
 
   const std::vector<SimObject>& objects() const { return objects_; }
   // Index into objects() of each geom (-1 for scenery).
@@ -132,12 +161,14 @@ class World {
   std::vector<SimObject> objects_;
   std::vector<int> geom_object_;
   std::vector<Waypoints> waypoints_;
+  std::map<int, Controller> controllers_;
+  int next_controller_ = 0;
 };
 
 // Installs a MuJoCo error handler that throws SimError instead of exiting the process (once).
-void install_error_handler();
+GRASPFLOW_SIM_API void install_error_handler();
 
 // Levenshtein-closest candidate ("" when nothing is close), for did-you-mean hints.
-std::string closest_name(const std::string& word, const std::vector<std::string>& candidates);
+GRASPFLOW_SIM_API std::string closest_name(const std::string& word, const std::vector<std::string>& candidates);
 
 }  // namespace graspflow::sim

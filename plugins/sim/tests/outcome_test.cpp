@@ -19,15 +19,16 @@ gf::GroundTruth at_height(double z) {
   return gt;
 }
 
-// Runs grasp_outcome over heights sampled every 100 ms; returns the grasp_success metric.
-// A missing lift is decided at the last sample (decide_at), as stop-time metrics do not reach the report.
+// Runs grasp_outcome over heights sampled every 100 ms; returns the grasp_success metric, which
+// must be recorded exactly once (a missing lift at stop).
 double outcome(const std::vector<double>& heights, const std::string& params = "") {
   auto runner = sim_test::plugin_node("grasp_outcome");
-  runner.params("{decide_at: " + std::to_string(0.1 * double(heights.size() - 1)) + params + "}");
+  runner.params("{" + params + "}");
   for (std::size_t i = 0; i < heights.size(); ++i)
     runner.push<gf::GroundTruth>("ground_truth", at_height(heights[i]), gf::Timestamp(i) * 100000000);
   const auto r = runner.run();
   EXPECT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.report.metrics.at("grasp_success").count, 1);
   return r.report.metrics.at("grasp_success").mean;
 }
 
@@ -47,7 +48,16 @@ TEST(GraspOutcome, TooShortTooLowOrDroppedIsAFailure) {
   EXPECT_EQ(outcome(low), 0.0);
   EXPECT_EQ(outcome({0.22, 0.22, 0.22}), 0.0);
   // ...unless the thresholds say so.
-  EXPECT_EQ(outcome(low, ", lift_height: 0.01, hold_time: 0.5"), 1.0);
+  EXPECT_EQ(outcome(low, "lift_height: 0.01, hold_time: 0.5"), 1.0);
+}
+
+TEST(GraspOutcome, DecideAtRecordsTheMissBeforeTheRunEnds) {
+  std::vector<double> late(30, 0.22);  // lifted from 2.0 s on: after decide_at, so still a miss
+  for (std::size_t i = 20; i < late.size(); ++i) late[i] = 0.30;
+  EXPECT_EQ(outcome(late, "decide_at: 1.5"), 0.0);
+  EXPECT_EQ(outcome(late, ""), 0.0);  // only 0.9 s up: a miss at stop
+  late.resize(40, 0.30);
+  EXPECT_EQ(outcome(late, ""), 1.0);
 }
 
 TEST(GraspOutcome, PhysicsLiftOfAWeldedObjectCountsAndTheObjectLeftBehindDoesNot) {
@@ -55,11 +65,12 @@ TEST(GraspOutcome, PhysicsLiftOfAWeldedObjectCountsAndTheObjectLeftBehindDoesNot
   std::vector<std::string> errors;
   registry.load_directories({GRASPFLOW_PLUGIN_DIR}, errors);
   ASSERT_TRUE(errors.empty()) << errors.front();
+  // No decide_at: the miss is recorded when the run stops.
   auto run = [&](const std::string& object) {
     const std::string yaml = "graph: lift\nnodes:\n"
                              "  cam: {type: sim_mono_camera, params: {scene: '" + sim_test::test_scene("lift.xml") +
                              "', camera: top, width: 64, height: 48, fps: 10, count: 20, visibility: false}}\n"
-                             "  outcome: {type: grasp_outcome, params: {object: " + object + ", decide_at: 1.9}}\n"
+                             "  outcome: {type: grasp_outcome, params: {object: " + object + "}}\n"
                              "edges:\n  - cam.ground_truth -> outcome.ground_truth\n";
     const auto loaded = gf::load_graph_text(yaml, "lift.yaml", registry);
     EXPECT_TRUE(loaded.ok()) << (loaded.diagnostics.empty() ? "" : loaded.diagnostics.front().str());

@@ -2,6 +2,7 @@
 // scripted mocap motion, seeded randomisation; sensor mounts (body, rig).
 #include <gtest/gtest.h>
 
+#include "graspflow/types/ground_truth.hpp"
 #include "sim_test_util.hpp"
 #include "world.hpp"
 
@@ -19,6 +20,33 @@ TEST(SimWorld, OneInstancePerSceneAndScopeWhileInUse) {
   jittered.pose_jitter_m = 0.01;
   EXPECT_THROW(gs::World::acquire("graph@1", file, jittered), gs::SimError);
   EXPECT_THROW(gs::World("no/such/scene.xml"), gs::SimError);
+  // An arm joins the world its sensors made, whatever its randomisation; or makes a plain one.
+  EXPECT_EQ(gs::World::join("graph@1", file).get(), a.get());
+  EXPECT_FALSE(gs::World::join("graph@3", file)->options().randomised());
+}
+
+// Controllers run before every physics step, whoever steps: a sensor asking for a later time or
+// advance_until. Here one drives a cube up at 0.1 m/s (mocap-free: a force on its free joint).
+TEST(SimWorld, ControllersRunOnEveryStepWhoeverSteps) {
+  gs::World world(scene("ur5_kinect.xml"));
+  const int cube = world.body_id("obj_pink_cube");
+  int steps = 0;
+  const int id = world.add_controller([&](const mjModel* m, mjData* d, double t) {
+    EXPECT_NEAR(t, d->time, 1e-9);
+    ++steps;
+    // cancel gravity on the cube (0.1 kg) and push it up a little
+    d->xfrc_applied[6 * cube + 2] = 0.1 * -m->opt.gravity[2] + 0.05;
+  });
+  auto d = world.make_data();
+  world.state_at(500'000'000, d.get());  // a sensor steps 0.5 s
+  EXPECT_EQ(steps, 250);
+  EXPECT_TRUE(world.advance_until([&](const mjModel*, const mjData* data) { return data->xpos[3 * cube + 2] > 0.30; }, 5));
+  EXPECT_NEAR(world.time(), double(steps) * world.timestep(), 1e-9);
+  world.remove_controller(id);
+  const int before = steps;
+  world.advance(0.1);
+  EXPECT_EQ(steps, before);
+  EXPECT_FALSE(world.advance_until([](const mjModel*, const mjData*) { return false; }, 0.01));
 }
 
 TEST(SimWorld, PastTimestampsSeeTheirOwnStateAndTheHandFollowsItsWaypoints) {
@@ -66,7 +94,13 @@ TEST(SimMounts, EyeInHandBodyMountEqualsTheFlangeCameraAndTheRigKeepsItsBaseline
     runner.params("{scene: '" + scene(file) + "', " + mount + ", count: 1, width: 64, height: 48, masks: false}");
     const auto r = runner.run();
     EXPECT_TRUE(r.ok) << r.error;
-    return runner.outputs("sensor_pose").at(0).get<Eigen::Isometry3d>();
+    const auto pose = runner.outputs("sensor_pose").at(0).get<Eigen::Isometry3d>();
+    // The ground truth carries the same sensor pose.
+    const auto& gt = runner.outputs("ground_truth").at(0).get<graspflow::GroundTruth>();
+    EXPECT_LT((gt.world_T_sensor.matrix() - pose.matrix()).norm(), 1e-12);
+    for (const auto& o : gt.objects)
+      EXPECT_LT(((gt.world_T_sensor * o.pose_sensor).matrix() - o.pose_world.matrix()).norm(), 1e-9) << o.id;
+    return pose;
   };
   // tool0 looks down (z down); its camera eye_in_hand is the same optical frame.
   const auto on_body = pose("sim_mono_camera", "binpick_ur10e.xml", "body: tool0, fovy: 19.96");
