@@ -1,0 +1,119 @@
+// pose_error: metric ObjectPoses against GroundTruth -> run-report metrics, and a plain-language
+// account of the run (what was found, where, how far from the truth, whether it was lifted).
+//
+// Example graph:
+//   error: {type: pose_error, params: {object: wood_cube}}
+//   edges:
+//     - locate.objects -> error.objects
+//     - kinect.ground_truth -> error.ground_truth
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "eval_nodes.hpp"
+#include "pose_error.hpp"
+
+namespace graspflow::eval {
+namespace {
+
+std::string vec(const Eigen::Vector3d& v) {
+  char b[96];
+  std::snprintf(b, sizeof b, "(%.4f, %.4f, %.4f)", v.x(), v.y(), v.z());
+  return b;
+}
+
+class PoseError : public Node {
+ public:
+  static Contract describe() {
+    Contract c("Position error of metric ObjectPoses against ground truth, matched by id; records "
+               "position_error_mm (Euclidean), position_error_x_mm/_y_mm/_z_mm (signed, estimate - truth, in "
+               "the poses' frame) and detected (1/0) per frame; logs the first find, a summary and the lift at stop");
+    c.input<ObjectPoses>("objects", "metric poses (pixel_to_world), any frame the graph's frames connect to the world");
+    c.input<GroundTruth>("ground_truth", "from a sim sensor");
+    c.param<std::string>("object", "", "ground-truth id to evaluate; empty: every pose whose id is a ground-truth object");
+    c.param<std::string>("prefix", "", "prepended to the metric names (several pose_error nodes in one graph)");
+    c.param<double>("lift_height", 0.05, "m above the first sighting that counts as lifted, for the log at stop")
+        .range(0, 10);
+    return c;
+  }
+
+  void start(NodeContext& ctx) override {
+    object_ = ctx.params().get<std::string>("object");
+    prefix_ = ctx.params().get<std::string>("prefix");
+    lift_height_ = ctx.params().get<double>("lift_height");
+  }
+
+  void process(NodeContext& ctx) override {
+    const auto& poses = ctx.in<ObjectPoses>("objects");
+    const auto& gt = ctx.in<GroundTruth>("ground_truth");
+    track_lift(gt);
+    bool detected = false;
+    if (!poses.objects.empty()) {
+      if (poses.frame_id.empty()) throw std::invalid_argument("input 'objects' has no frame_id");
+      const Eigen::Isometry3d T = frame_T_world(ctx.frames(), poses.frame_id, gt);
+      for (const auto& e : position_errors(poses, gt, T)) {
+        if (!object_.empty() && e.id != object_) continue;
+        detected = true;
+        const Eigen::Vector3d d = e.delta() * 1000.0;
+        ctx.record(prefix_ + "position_error_mm", d.norm());
+        ctx.record(prefix_ + "position_error_x_mm", d.x());
+        ctx.record(prefix_ + "position_error_y_mm", d.y());
+        ctx.record(prefix_ + "position_error_z_mm", d.z());
+        sum_mm_ += d.norm();
+        max_mm_ = std::max(max_mm_, d.norm());
+        ++found_;
+        if (found_ == 1) {
+          char b[160];
+          std::snprintf(b, sizeof b, ": error %.2f mm (x %+.2f, y %+.2f, z %+.2f)", d.norm(), d.x(), d.y(), d.z());
+          ctx.log(LogLevel::Info, "found '" + e.id + "' at " + vec(e.estimate) + " m in " + poses.frame_id +
+                                      ", ground truth " + vec(e.truth) + b);
+        }
+      }
+    }
+    ++frames_;
+    ctx.record(prefix_ + "detected", detected ? 1.0 : 0.0);
+  }
+
+  void stop(NodeContext& ctx) override {
+    if (frames_ == 0) return;
+    char b[256];
+    std::snprintf(b, sizeof b, "%s in %lld of %lld frames", object_.empty() ? "objects found" : ("'" + object_ + "' found").c_str(),
+                  static_cast<long long>(found_), static_cast<long long>(frames_));
+    std::string msg = b;
+    if (found_) {
+      std::snprintf(b, sizeof b, ", position error mean %.2f mm, max %.2f mm", sum_mm_ / double(found_), max_mm_);
+      msg += b;
+    }
+    ctx.log(LogLevel::Info, msg);
+    for (const auto& [id, h] : heights_) {
+      if (!object_.empty() && id != object_) continue;
+      std::snprintf(b, sizeof b, "'%s' %s: highest %.3f m above where it was first seen (lifted means > %.3f m)",
+                    id.c_str(), h.max - h.rest > lift_height_ ? "was lifted" : "was not lifted", h.max - h.rest,
+                    lift_height_);
+      ctx.log(LogLevel::Info, b);
+    }
+  }
+
+ private:
+  void track_lift(const GroundTruth& gt) {
+    for (const auto& g : gt.objects) {
+      const double z = g.pose_world.translation().z();
+      auto it = heights_.find(g.id);
+      if (it == heights_.end()) heights_[g.id] = {z, z};
+      else it->second.max = std::max(it->second.max, z);
+    }
+  }
+  struct Height {
+    double rest = 0, max = 0;
+  };
+  std::string object_, prefix_;
+  double lift_height_ = 0.05, sum_mm_ = 0, max_mm_ = 0;
+  std::int64_t frames_ = 0, found_ = 0;
+  std::map<std::string, Height> heights_;
+};
+
+}  // namespace
+
+NodeType pose_error_type() { return GRASPFLOW_NODE(PoseError, "pose_error"); }
+
+}  // namespace graspflow::eval

@@ -1,0 +1,97 @@
+#include "pixel_to_world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace graspflow::geometry {
+
+std::optional<DepthSample> window_median_depth(const cv::Mat& depth, cv::Point2d px, int window) {
+  if (depth.empty() || depth.type() != CV_32FC1) throw std::invalid_argument("depth must be a non-empty CV_32FC1 image");
+  if (window < 1 || window % 2 == 0) throw std::invalid_argument("window must be odd and >= 1");
+  if (!std::isfinite(px.x) || !std::isfinite(px.y)) return std::nullopt;
+  const int cu = static_cast<int>(std::lround(px.x)), cv_ = static_cast<int>(std::lround(px.y)), h = window / 2;
+  const int u0 = std::max(0, cu - h), u1 = std::min(depth.cols - 1, cu + h);
+  const int v0 = std::max(0, cv_ - h), v1 = std::min(depth.rows - 1, cv_ + h);
+  if (u0 > u1 || v0 > v1) return std::nullopt;  // the window lies outside the image
+  std::vector<float> vals;
+  vals.reserve(static_cast<std::size_t>(window) * static_cast<std::size_t>(window));
+  DepthSample s;
+  for (int v = v0; v <= v1; ++v) {
+    const float* row = depth.ptr<float>(v);
+    for (int u = u0; u <= u1; ++u) {
+      ++s.total;
+      if (std::isfinite(row[u]) && row[u] > 0) vals.push_back(row[u]);
+    }
+  }
+  if (vals.empty()) return std::nullopt;
+  s.valid = static_cast<int>(vals.size());
+  // Median: the upper middle for an odd count, the mean of the two middles for an even one.
+  const std::size_t m = vals.size() / 2;
+  std::nth_element(vals.begin(), vals.begin() + static_cast<std::ptrdiff_t>(m), vals.end());
+  double med = vals[m];
+  if (vals.size() % 2 == 0) med = 0.5 * (med + *std::max_element(vals.begin(), vals.begin() + static_cast<std::ptrdiff_t>(m)));
+  s.depth = med;
+  return s;
+}
+
+std::optional<double> centre_depth_from_features(const cv::Mat& depth, const std::vector<FeatureDepth>& features,
+                                                 int window) {
+  std::vector<double> centres;
+  for (const auto& f : features) {
+    if (!std::isfinite(f.relative_depth)) continue;
+    const auto d = window_median_depth(depth, f.feature, window);
+    if (d) centres.push_back(d->depth - f.relative_depth);
+  }
+  if (centres.empty()) return std::nullopt;
+  const std::size_t m = centres.size() / 2;
+  std::nth_element(centres.begin(), centres.begin() + static_cast<std::ptrdiff_t>(m), centres.end());
+  double med = centres[m];
+  if (centres.size() % 2 == 0)
+    med = 0.5 * (med + *std::max_element(centres.begin(), centres.begin() + static_cast<std::ptrdiff_t>(m)));
+  return med;
+}
+
+Eigen::Vector3d pixel_to_point(const CameraModel& K, cv::Point2d px, double depth, const Eigen::Isometry3d& target_T_camera) {
+  return target_T_camera * K.unproject(px.x, px.y, depth);
+}
+
+double image_angle_to_yaw(double angle_deg, const Eigen::Isometry3d& target_T_camera) {
+  const double a = angle_deg * M_PI / 180.0;
+  const Eigen::Vector3d d = target_T_camera.linear() * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
+  if (std::hypot(d.x(), d.y()) < 1e-9) return 0;
+  return std::atan2(d.y(), d.x());
+}
+
+std::optional<GraspTarget> top_grasp(const std::string& id, const Eigen::Vector3d& centre, double yaw,
+                                     const Eigen::Vector3d& size, double score, const GraspParams& p) {
+  // Close across the narrower horizontal side; a square footprint (the cube) closes along x.
+  double close_yaw = yaw;
+  double width = size.x();
+  if (size.y() < size.x()) {
+    close_yaw = yaw + M_PI / 2;
+    width = size.y();
+  }
+  width += p.width_margin;
+  if (!(width <= p.max_width)) return std::nullopt;
+  // Wrap to (-pi/2, pi/2]: the fingers are symmetric under a half turn, and the smaller turn of
+  // the wrist keeps the last joint away from its limits.
+  close_yaw = std::remainder(close_yaw, M_PI);
+  if (close_yaw <= -M_PI / 2) close_yaw += M_PI;
+  // Tool frame: z down (the approach), y along the closing direction, x = y x z.
+  const Eigen::Vector3d z(0, 0, -1);
+  const Eigen::Vector3d y(std::cos(close_yaw), std::sin(close_yaw), 0);
+  const Eigen::Vector3d x = y.cross(z);
+  GraspTarget t;
+  t.object_id = id;
+  t.pose.linear().col(0) = x;
+  t.pose.linear().col(1) = y;
+  t.pose.linear().col(2) = z;
+  t.pose.translation() = centre;
+  t.approach = z;
+  t.width = width;
+  t.score = score;
+  return t;
+}
+
+}  // namespace graspflow::geometry

@@ -1,0 +1,63 @@
+// Pixel -> 3D in a robot frame, and the top grasp for what was found (seed 001 §3.3, seed 000 §II.D).
+// Free functions, so that the node, the tests and other plugins share one implementation.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "graspflow/types/camera_model.hpp"
+#include "graspflow/types/grasp_targets.hpp"
+#include "graspflow/types/object_poses.hpp"
+
+namespace graspflow::geometry {
+
+// Median of the valid depths (finite and > 0: NaN and 0 both mean "unknown" for a DepthImage) in
+// the window x 1 window block centred on the pixel nearest to `px`, clipped to the image.
+// nullopt when the window holds no valid depth. `window` must be odd and >= 1.
+struct DepthSample {
+  double depth = 0;  // metres
+  int valid = 0;     // valid pixels used
+  int total = 0;     // pixels in the (clipped) window
+};
+std::optional<DepthSample> window_median_depth(const cv::Mat& depth, cv::Point2d px, int window);
+
+// The object's centre depth from per-feature votes (seed 000 §II.D: "each matched feature proposes
+// an object center ... adjusted by the depth information"): every feature with a relative depth r
+// (its depth minus the centre's, recorded in training) and a measured depth d at its own pixel
+// says the centre is at depth d - r; the median of these is robust to features whose pixel sees
+// something else. nullopt when no feature has both.
+struct FeatureDepth {
+  cv::Point2d feature;        // where the feature was seen
+  double relative_depth = 0;  // NaN: unknown
+};
+std::optional<double> centre_depth_from_features(const cv::Mat& depth, const std::vector<FeatureDepth>& features,
+                                                 int window);
+
+// Seed 001's pixel -> world: Z [u v 1]^T = K [R|T] [X Y Z 1]^T solved for the point with the
+// measured Z, then carried into the target frame: target_T_camera * K^-1 (u, v, 1) Z.
+Eigen::Vector3d pixel_to_point(const CameraModel& K, cv::Point2d px, double depth,
+                               const Eigen::Isometry3d& target_T_camera);
+
+// The image direction `angle_deg` (image x towards y) as a yaw about the target frame's z axis:
+// the direction is carried through the camera rotation and projected onto the target's xy plane
+// (exact for a camera looking straight down, as the ur5_kinect Kinect does). Radians; 0 when the
+// direction is parallel to the target z axis.
+double image_angle_to_yaw(double angle_deg, const Eigen::Isometry3d& target_T_camera);
+
+struct GraspParams {
+  double width_margin = 0.01;  // m added to the object's width between the fingers
+  double max_width = 0.085;    // the Robotiq 2F-85's stroke: a wider object gets no target
+};
+
+// Top grasp at `centre` (target frame, z up): the tool's z axis points down (-z, the approach),
+// its y axis is the direction the fingers close along. The fingers close across the object's
+// narrower horizontal side: along the object's x axis (at `yaw`) when size.x <= size.y, else along
+// its y axis; the yaw is wrapped to (-90, 90] deg since a parallel gripper is symmetric under a
+// half turn. nullopt when the width exceeds max_width.
+std::optional<GraspTarget> top_grasp(const std::string& id, const Eigen::Vector3d& centre, double yaw,
+                                     const Eigen::Vector3d& size, double score, const GraspParams& p);
+
+}  // namespace graspflow::geometry
