@@ -9,7 +9,17 @@ target_include_directories(graspflow_arms_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(graspflow_arms_lib PUBLIC graspflow_sdk Threads::Threads)
 graspflow_warnings(graspflow_arms_lib)
 
-graspflow_add_plugin(arms SOURCES src/ur5_robotiq_sink.cpp LIBS graspflow_arms_lib)
+# The `sim` backend over the MuJoCo world of plugins/sim. It links the shared
+# libgraspflow_sim_world.so (defined in plugins/sim; CMake resolves the target at generate time),
+# so the arm and the sim sensors of one graph run share one World registry and one physics.
+add_library(graspflow_arms_sim STATIC src/sim_backend.cpp)
+set_target_properties(graspflow_arms_sim PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden)
+target_link_libraries(graspflow_arms_sim PUBLIC graspflow_arms_lib graspflow_sim_world)
+graspflow_warnings(graspflow_arms_sim)
+
+graspflow_add_plugin(arms SOURCES src/ur5_robotiq_sink.cpp LIBS graspflow_arms_sim)
+# Installed into <libdir>/graspflow/plugins: the world library is two levels up.
+set_target_properties(graspflow_arms PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
 
 if(GRASPFLOW_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
   add_subdirectory(tests)

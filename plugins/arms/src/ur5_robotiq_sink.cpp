@@ -1,7 +1,7 @@
 // ur5_robotiq_sink: the arm of the ur5_kinect setup (seed 001). Takes grasp targets, runs the
 // thesis' pick sequence (PickSequence) on the chosen backend and reports the arm's state.
 //
-//   arm: {type: ur5_robotiq_sink, params: {backend: ideal, pregrasp_height: 0.27}}
+//   arm: {type: ur5_robotiq_sink, params: {backend: sim, scene: ../plugins/sim/scenes/ur5_kinect.xml}}
 //   edges: [{from: locate.targets, to: arm.target, queue: 1, policy: latest}]
 //
 // Real robot: --set arm.backend=ur --set arm.host=192.168.1.10
@@ -12,10 +12,12 @@
 #include "graspflow/plugin.hpp"
 #include "graspflow/types/grasp_targets.hpp"
 #include "pick_sequence.hpp"
+#include "sim_backend.hpp"
 #include "ur_backend.hpp"
 
 namespace gf = graspflow;
 namespace arms = graspflow::arms;
+namespace sim = graspflow::sim;
 
 namespace {
 
@@ -45,8 +47,11 @@ class Ur5RobotiqSink : public gf::Node {
                    "retreat, back to ready (seed 001)");
     c.input<gf::GraspTargets>("target", "grasp targets in the robot base frame, best first");
     c.output<gf::ArmState>("state", "the arm after each target (joints, TCP, gripper, holding)");
-    c.param<std::string>("backend", "ideal", "ideal (kinematic), sim (MuJoCo; not available yet) or ur (real controller)")
+    c.param<std::string>("backend", "sim", "sim (MuJoCo world of `scene`), ideal (kinematic) or ur (real controller)")
         .one_of({"ideal", "sim", "ur"});
+    c.param<std::string>("scene", "",
+                         "backend sim: the cell's MJCF (relative to the graph file), the same file as the cell's sim "
+                         "sensors, whose world the arm joins");
     c.param<std::string>("host", "", "UR controller address (backend ur); nothing is contacted without it");
     c.param<int>("script_port", 30002, "URScript (secondary interface)").range(1, 65535);
     c.param<int>("rtde_port", 30004, "RTDE state").range(1, 65535);
@@ -56,7 +61,7 @@ class Ur5RobotiqSink : public gf::Node {
     c.param<std::string>("base_frame", "base_link", "frame the targets must be in (empty frame_id: assumed)");
     c.param<std::vector<double>>("home", kHome, "named pose 'home' (rad), the ideal arm's start");
     c.param<std::vector<double>>("ready", kReady, "named pose 'ready' (rad), start and end of every pick");
-    c.param<std::vector<double>>("initial", kHome, "joints the ideal backend starts at (rad)");
+    c.param<std::vector<double>>("initial", kHome, "joints the ideal backend starts at (rad); the sim arm starts where the scene puts it");
     c.param<double>("pregrasp_height", 0.27, "m above the target for the pre-grasp pose (thesis: z + 0.27)").range(0, 1);
     c.param<double>("tcp_offset", 0.15, "m from the flange to the grasp point between the fingertips").range(0, 0.5);
     c.param<double>("open_width", kOpenWidth, "m, SRDF 'open' (knuckle 0.1 rad)").range(0, kStroke);
@@ -96,8 +101,13 @@ class Ur5RobotiqSink : public gf::Node {
     if (backend == "ideal") {
       backend_ = std::make_unique<arms::IdealBackend>(guard, joints(p.get<std::vector<double>>("initial"), "initial"));
     } else if (backend == "sim") {
-      throw std::runtime_error("backend 'sim' is not available yet: the MuJoCo arm backend comes with the sim plugin; "
-                               "use backend: ideal (kinematic arm) or ur (real controller)");
+      const std::string scene = p.get<std::string>("scene");
+      if (scene.empty())
+        throw std::runtime_error("backend 'sim' needs the cell's scene: give parameter 'scene' (the MJCF file of the "
+                                 "cell's sim sensors, e.g. ../plugins/sim/scenes/ur5_kinect.xml), or use backend: ideal");
+      // Sources start first (topological order), so the world the sensors made already exists.
+      auto world = sim::World::join(sim::World::scope_of(ctx.graph_name(), ctx.run_id()), ctx.resolve_path(scene));
+      backend_ = std::make_unique<arms::SimArmBackend>(guard, std::move(world), arms::sim_arm_config("ur5"));
     } else {
       arms::UrConfig u;
       u.host = p.get<std::string>("host");

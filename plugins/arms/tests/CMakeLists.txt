@@ -14,3 +14,8 @@ find_package(mujoco QUIET)
 if(mujoco_FOUND)
   graspflow_add_test(arms_mjcf_test SOURCES mjcf_test.cpp LIBS graspflow_arms_lib mujoco::mujoco LABELS arms)
 endif()
+
+# The sim backend and the scripted grasps of the four cells (physics only; grasp_outcome from the
+# sim plugin judges them).
+graspflow_add_test(arms_sim_test SOURCES sim_cell.cpp sim_grasp_test.cpp LIBS graspflow_arms_sim LABELS arms sim)
+add_dependencies(arms_sim_test graspflow_sim graspflow_arms)

@@ -132,6 +132,7 @@ std::int64_t metric_count(const RunResult& r, const std::string& name) {
 
 TEST(Ur5RobotiqSink, PicksOnTheIdealArmAndReportsItsState) {
   auto runner = sink();
+  runner.params("{backend: ideal}");
   runner.push<GraspTargets>("target", cube_at(0.4, 0.2, 0.22), 1'000'000'000);
   const RunResult r = runner.run();
   ASSERT_TRUE(r.ok) << r.error;
@@ -148,7 +149,7 @@ TEST(Ur5RobotiqSink, PicksOnTheIdealArmAndReportsItsState) {
 
 TEST(Ur5RobotiqSink, RejectsOutOfWorkspaceAndForeignFrameTargetsWithoutMoving) {
   auto runner = sink();
-  runner.params("{max_grasps: 0}");
+  runner.params("{backend: ideal, max_grasps: 0}");
   runner.push<GraspTargets>("target", cube_at(0.4, 0.2, 0.05), 1'000'000'000);
   runner.push<GraspTargets>("target", cube_at(0.4, 0.2, 0.22, "kinect_rgb_optical_frame"), 1'100'000'000);
   const RunResult r = runner.run();
@@ -164,7 +165,7 @@ TEST(Ur5RobotiqSink, RejectsOutOfWorkspaceAndForeignFrameTargetsWithoutMoving) {
 // the arm is free: ignored. A fresh one afterwards is picked.
 TEST(Ur5RobotiqSink, IgnoresTargetsOlderThanMaxAge) {
   auto runner = sink();
-  runner.params("{max_grasps: 0, max_age: 2.0}");
+  runner.params("{backend: ideal, max_grasps: 0, max_age: 2.0}");
   runner.push<GraspTargets>("target", cube_at(0.4, 0.2, 0.22), 1'000'000'000);
   runner.push<GraspTargets>("target", cube_at(0.4, -0.2, 0.22), 1'500'000'000);
   runner.push<GraspTargets>("target", cube_at(0.4, -0.2, 0.22), 100'000'000'000);
@@ -180,7 +181,14 @@ TEST(Ur5RobotiqSink, BackendChoicesFailClearly) {
     runner.params("{backend: sim}").push<GraspTargets>("target", cube_at(0.4, 0.2, 0.22), 1);
     const RunResult r = runner.run();
     EXPECT_FALSE(r.ok);
-    EXPECT_NE(r.error.find("backend 'sim' is not available yet"), std::string::npos) << r.error;
+    EXPECT_NE(r.error.find("backend 'sim' needs the cell's scene"), std::string::npos) << r.error;
+  }
+  {
+    auto runner = sink();  // the default backend is sim
+    runner.params("{scene: no/such/cell.xml}").push<GraspTargets>("target", cube_at(0.4, 0.2, 0.22), 1);
+    const RunResult r = runner.run();
+    EXPECT_FALSE(r.ok);
+    EXPECT_NE(r.error.find("does not exist"), std::string::npos) << r.error;
   }
   {
     auto runner = sink();

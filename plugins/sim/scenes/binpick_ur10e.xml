@@ -5,10 +5,11 @@
 
      Camera: IDS UI-5480CP (2560x1920, 2.2 um pixels) with a 12 mm lens, so
      fovy = 2 atan(1920 * 2.2 um / 2 / 12 mm) = 19.96 deg; the scene renders it at 640x480
-     (same field of view). It is eye-in-hand: mounted on tool0, which stands in for the arm's
-     flange at the "shot" pose 0.85 m above the bin floor (the whole bin in view) until the arm
-     model is included (move the mocap body, e.g. 6 cm along y for the two-shot depth). Object poses here are one fixed random
-     draw; the nodes' pose_jitter / yaw_jitter / seed parameters randomise them further. -->
+     (same field of view). It is eye-in-hand: mounted on the UR10e's flange tool0 (in the arm
+     model), which starts at the "shot" pose 0.85 m above the bin floor (the whole bin in view):
+     the joint values below are the UR closed-form IK of flange (0.6, -0.25, 0.86) in the arm's
+     base frame, z down (elbow up). Object poses here are one fixed random draw; the nodes'
+     pose_jitter / yaw_jitter / seed parameters randomise them further. -->
 <mujoco model="binpick_ur10e">
   <compiler angle="degree" texturedir="textures"/>
   <option timestep="0.002"/>
@@ -34,6 +35,16 @@
     <material name="floor" rgba="0.35 0.35 0.37 1"/>
     <material name="dark" rgba="0.15 0.15 0.17 1"/>
   </asset>
+  <!-- the UR10e + OnRobot RG6 + wrist camera (plugins/arms/models, generated from the DH table) -->
+  <include file="../../arms/models/ur10e_rg6_defs.xml"/>
+  <custom>
+    <numeric name="qpos:ur10e_shoulder_pan_joint" data="-0.666027767"/>
+    <numeric name="qpos:ur10e_shoulder_lift_joint" data="-1.627446422"/>
+    <numeric name="qpos:ur10e_elbow_joint" data="1.299431852"/>
+    <numeric name="qpos:ur10e_wrist_1_joint" data="-1.242781757"/>
+    <numeric name="qpos:ur10e_wrist_2_joint" data="-1.570796327"/>
+    <numeric name="qpos:ur10e_wrist_3_joint" data="-2.236824094"/>
+  </custom>
   <worldbody>
     <light name="ceiling" pos="0.5 -0.1 2.5" dir="0 0 -1" diffuse="0.55 0.55 0.55" specular="0.2 0.2 0.2" castshadow="false"/>
     <geom name="floor" type="plane" size="4 4 0.1" material="floor"/>
@@ -42,9 +53,10 @@
       <geom type="box" pos="0 0 0.38" size="0.05 0.05 0.38" material="dark"/>
     </body>
 
-    <!-- ARM ATTACH POINT: the UR10e base on the table. Include the UR10e + RG6 model from
-         plugins/arms/models/ here and mount the camera on its flange (see tool0 below). -->
-    <body name="ur10e_base" pos="0 0 0.8"/>
+    <!-- ARM ATTACH POINT: the UR10e base on the table, with the arm model included. -->
+    <body name="ur10e_base" pos="0 0 0.8">
+      <include file="../../arms/models/ur10e_rg6_body.xml"/>
+    </body>
 
     <!-- the bin: inner 0.36 x 0.26 m, 8 cm walls, floor top at z = 0.81 -->
     <body name="bin" pos="0.6 -0.25 0.8">
@@ -73,11 +85,6 @@
       <geom name="hole_23" type="cylinder" pos="0.045 0.030 0.0201" size="0.0055 0.0001" material="hole" contype="0" conaffinity="0"/>
     </body>
 
-    <!-- eye-in-hand camera on tool0 (z down) at the shot pose above the bin -->
-    <body name="tool0" mocap="true" pos="0.6 -0.25 1.66" euler="180 0 0">
-      <geom type="cylinder" size="0.03 0.02" pos="0 0 -0.02" material="dark" contype="0" conaffinity="0"/>
-      <camera name="eye_in_hand" pos="0 0 0" xyaxes="1 0 0 0 -1 0" fovy="19.96"/>
-    </body>
 
     <body name="obj_screw_0" pos="0.532 -0.243 0.8175" euler="0 0 -47">
       <freejoint/>

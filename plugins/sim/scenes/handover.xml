@@ -26,15 +26,26 @@
     <material name="floor" rgba="0.4 0.4 0.42 1"/>
     <material name="dark" rgba="0.15 0.15 0.17 1"/>
   </asset>
+  <!-- the Barrett WAM + BarrettHand (plugins/arms/models, generated from the DH table) -->
+  <include file="../../arms/models/wam_barretthand_defs.xml"/>
+  <custom>
+    <!-- the WAM starts upright with the elbow bent, the hand open -->
+    <numeric name="qpos:wam_j4" data="1.8"/>
+    <numeric name="qpos:bh_f1_joint" data="-0.87"/>
+    <numeric name="qpos:bh_f2_joint" data="-0.87"/>
+    <numeric name="qpos:bh_f3_joint" data="-0.87"/>
+  </custom>
   <worldbody>
     <light name="ceiling" pos="0.6 0 2.5" dir="0 0 -1" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1" castshadow="false"/>
     <geom name="floor" type="plane" size="4 4 0.1" material="floor"/>
     <geom name="wall" type="box" pos="0.6 1.2 1.2" size="2 0.02 1.2" material="wall"/>
 
-    <!-- ARM ATTACH POINT: the WAM base on its pedestal. Include the WAM 7-DOF + BarrettHand model
-         from plugins/arms/models/ here. -->
+    <!-- ARM ATTACH POINT: the WAM on its 0.5 m pedestal; DH frame 0 is the shoulder, 0.346 m above
+         the base plate (WAM Arm User's Guide), with the arm model included. -->
     <geom name="pedestal" type="box" pos="0 0 0.25" size="0.15 0.15 0.25" material="dark"/>
-    <body name="wam_base" pos="0 0 0.5"/>
+    <body name="wam_base" pos="0 0 0.846">
+      <include file="../../arms/models/wam_barretthand_body.xml"/>
+    </body>
 
     <!-- SR4000 + lab camera rig, 1.03 m from the hand-over area, looking at (0.6, 0, 1.0) -->
     <body name="sensor_rig" pos="0.9 -0.9 1.4" xyaxes="0.94868 0.31623 0 -0.12284 0.36857 0.92139">

@@ -30,6 +30,14 @@
     <material name="floor" rgba="0.35 0.35 0.37 1"/>
     <material name="dark" rgba="0.15 0.15 0.17 1"/>
   </asset>
+  <!-- the UMI RT100 + two-finger gripper (plugins/arms/models, generated from the DH table) -->
+  <include file="../../arms/models/rt100_gripper_defs.xml"/>
+  <custom>
+    <!-- the RT100 starts with the column at 0.3 m and the arm folded back, out of the camera's view -->
+    <numeric name="qpos:rt100_zed" data="0.3"/>
+    <numeric name="qpos:rt100_shoulder" data="1.2"/>
+    <numeric name="qpos:rt100_elbow" data="2.0"/>
+  </custom>
   <worldbody>
     <light name="ceiling" pos="0.3 0 2.2" dir="0 0 -1" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1" castshadow="false"/>
     <geom name="floor" type="plane" size="3 3 0.1" material="floor"/>
@@ -41,9 +49,10 @@
     <geom name="checkerboard" type="plane" pos="0.39 0.02 0.7502" size="0.14 0.18 0.01" material="board"
           contype="0" conaffinity="0"/>
 
-    <!-- ARM ATTACH POINT: the RT100 column base on the table edge. Include the arm model from
-         plugins/arms/models/ here (cylindrical column, two-finger gripper). -->
-    <body name="rt100_base" pos="0 0 0.75"/>
+    <!-- ARM ATTACH POINT: the RT100 column base on the table edge, with the arm model included. -->
+    <body name="rt100_base" pos="0 0 0.75">
+      <include file="../../arms/models/rt100_gripper_body.xml"/>
+    </body>
 
     <!-- Triclops stereo head: the left (reference) camera; the node adds the right one. -->
     <camera name="triclops" pos="0.35 -0.45 1.15" xyaxes="1 0 0 0 0.66436 0.74741" fovy="45"/>

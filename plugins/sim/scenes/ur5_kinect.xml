@@ -33,6 +33,18 @@
     <material name="dark" rgba="0.15 0.15 0.17 1"/>
   </asset>
 
+  <!-- the UR5 + Robotiq 2F-85 (plugins/arms/models, generated from the DH table) -->
+  <include file="../../arms/models/ur5_robotiq85_defs.xml"/>
+  <custom>
+    <!-- the arm starts at the thesis' SRDF pose "home" (upright, out of the Kinect's view) -->
+    <numeric name="qpos:shoulder_pan_joint" data="0"/>
+    <numeric name="qpos:shoulder_lift_joint" data="-1.588"/>
+    <numeric name="qpos:elbow_joint" data="-0.0345"/>
+    <numeric name="qpos:wrist_1_joint" data="0"/>
+    <numeric name="qpos:wrist_2_joint" data="0"/>
+    <numeric name="qpos:wrist_3_joint" data="0"/>
+  </custom>
+
   <worldbody>
     <light name="ceiling" pos="0.5 0 2.0" dir="0 0 -1" diffuse="0.45 0.45 0.45" specular="0.1 0.1 0.1" castshadow="false"/>
     <light name="side" pos="1.5 1.0 1.2" dir="-0.6 -0.5 -0.6" diffuse="0.2 0.2 0.2" specular="0 0 0" castshadow="false"/>
@@ -41,9 +53,10 @@
     <!-- bench at (0, 0), 0.58 m high, under the robot -->
     <geom name="bench" type="box" pos="0 0 -0.29" size="0.2 0.2 0.29" material="dark"/>
 
-    <!-- ARM ATTACH POINT: the UR5 base frame (= world). Include the arm model from
-         plugins/arms/models/ here as a child of this body, with the Robotiq 2F-85 on its flange. -->
-    <body name="base_link" pos="0 0 0"/>
+    <!-- ARM ATTACH POINT: the UR5 base frame (= world), with the arm model included. -->
+    <body name="base_link" pos="0 0 0">
+      <include file="../../arms/models/ur5_robotiq85_body.xml"/>
+    </body>
 
     <!-- cafe table at (0.7, 0), 0.775 m high from the floor (top at z = 0.195) -->
     <body name="cafe_table" pos="0.7 0 -0.58">

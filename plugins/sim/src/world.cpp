@@ -81,6 +81,8 @@ World::World(const std::string& scene_file, const WorldOptions& options)
   // Segmentation masks need exact per-pixel ids: multisampling would blend them at edges.
   model_->vis.quality.offsamples = 0;
   data_ = mj_makeData(model_);
+  read_initial_joints();
+  find_actuated_dofs();
   find_objects();
   read_waypoints();
   randomise();
@@ -186,6 +188,42 @@ void World::find_objects() {
   }
 }
 
+// <numeric name="qpos:JOINT" data="value"/> sets a hinge or slide joint's initial position (rad
+// or m): where an arm stands when the graph starts. Every joint actuator's control starts at its
+// joint's position, so an arm nobody commands holds its initial pose (position servos, as on a
+// powered robot) instead of moving to 0.
+void World::read_initial_joints() {
+  for (int i = 0; i < model_->nnumeric; ++i) {
+    const char* name = mj_id2name(model_, mjOBJ_NUMERIC, i);
+    if (!name || std::string(name).rfind("qpos:", 0) != 0) continue;
+    const std::string joint = std::string(name).substr(5);
+    const int j = mj_name2id(model_, mjOBJ_JOINT, joint.c_str());
+    if (j < 0 || (model_->jnt_type[j] != mjJNT_HINGE && model_->jnt_type[j] != mjJNT_SLIDE))
+      throw SimError("scene '" + scene_file_ + "': numeric '" + name + "' names '" + joint +
+                     "', which is not a hinge or slide joint");
+    if (model_->numeric_size[i] != 1)
+      throw SimError("scene '" + scene_file_ + "': numeric '" + name + "' must hold one value");
+    data_->qpos[model_->jnt_qposadr[j]] = model_->numeric_data[model_->numeric_adr[i]];
+  }
+  for (int a = 0; a < model_->nu; ++a) {
+    if (model_->actuator_trntype[a] != mjTRN_JOINT) continue;
+    const int j = model_->actuator_trnid[2 * a];
+    double q = data_->qpos[model_->jnt_qposadr[j]];
+    if (model_->actuator_ctrllimited[a])
+      q = std::clamp(q, double(model_->actuator_ctrlrange[2 * a]), double(model_->actuator_ctrlrange[2 * a + 1]));
+    data_->ctrl[a] = q;
+  }
+}
+
+void World::find_actuated_dofs() {
+  for (int a = 0; a < model_->nu; ++a)
+    if (model_->actuator_trntype[a] == mjTRN_JOINT) {
+      const int j = model_->actuator_trnid[2 * a];
+      if (model_->jnt_type[j] == mjJNT_HINGE || model_->jnt_type[j] == mjJNT_SLIDE)
+        actuated_dofs_.push_back(model_->jnt_dofadr[j]);
+    }
+}
+
 void World::read_waypoints() {
   for (int i = 0; i < model_->nnumeric; ++i) {
     const char* name = mj_id2name(model_, mjOBJ_NUMERIC, i);
@@ -288,6 +326,9 @@ void World::step_to(std::int64_t step) {
   while (step_ < step) {
     apply_waypoints(step_ * timestep());
     for (auto& [id, controller] : controllers_) controller(model_, data_, double(step_) * timestep());
+    // Gravity (and Coriolis) compensation of actuated joints, as a robot controller does: the
+    // bias force of the last step's forward pass, one 2 ms step old, is close enough.
+    for (int dof : actuated_dofs_) data_->qfrc_applied[dof] = data_->qfrc_bias[dof];
     mj_step(model_, data_);
     ++step_;
     apply_waypoints(step_ * timestep());

@@ -144,6 +144,8 @@ class GRASPFLOW_SIM_API World {
     std::vector<Eigen::Vector3d> p;
   };
   void randomise();
+  void read_initial_joints();
+  void find_actuated_dofs();
   void find_objects();
   void read_waypoints();
   void apply_waypoints(double time);
@@ -162,6 +164,7 @@ class GRASPFLOW_SIM_API World {
   std::vector<int> geom_object_;
   std::vector<Waypoints> waypoints_;
   std::map<int, Controller> controllers_;
+  std::vector<int> actuated_dofs_;  // gravity-compensated: dofs driven by a joint actuator
   int next_controller_ = 0;
 };
 

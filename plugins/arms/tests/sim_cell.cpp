@@ -1,0 +1,108 @@
+#include "sim_cell.hpp"
+
+#include <random>
+
+namespace graspflow::arms::test {
+
+Cell::Cell(const std::string& scene, const std::string& robot, const std::string& attach_body)
+    : world(std::make_shared<sim::World>(scene)), model(robot_by_name(robot)) {
+  const SimArmConfig cfg = sim_arm_config(robot);
+  const mjModel* m = world->model();
+  // The TCP is the MJCF site in the flange body: the DH model's tool is the same offset.
+  const int site = mj_name2id(m, mjOBJ_SITE, cfg.tcp_site.c_str());
+  if (site < 0) throw std::runtime_error("no site " + cfg.tcp_site);
+  model.tool = Eigen::Isometry3d::Identity();
+  model.tool.translation() = Eigen::Vector3d(m->site_pos[3 * site], m->site_pos[3 * site + 1], m->site_pos[3 * site + 2]);
+  auto d = world->make_data();
+  world->state_at(0, d.get());
+  world_T_base = world->body_pose(d.get(), world->body_id(attach_body));
+  SafetyLimits limits = SafetyLimits::of(model);
+  limits.gripper = cfg.gripper.limits;
+  arm = std::make_unique<SimArmBackend>(MotionGuard(model, limits), world, cfg);
+}
+
+Eigen::Isometry3d Cell::object_pose(const std::string& id) {
+  auto d = world->make_data();
+  world->state_at(std::llround(world->time() * 1e9), d.get());
+  return world->body_pose(d.get(), world->body_id("obj_" + id));
+}
+
+void Cell::move(const JointVector& q, double speed) {
+  arm->move_to(q, speed, 0.008);
+  arm->wait_motion(10);
+}
+
+void Cell::grip(double width, double force) {
+  const GripperLimits& g = arm->guard().limits().gripper;
+  arm->gripper_move({std::clamp(width, g.min_width, g.max_width), std::min(0.1, g.max_speed), force});
+  arm->wait_gripper(5);
+}
+
+double Cell::outcome(const std::string& object) {
+  testing::NodeRunner runner("grasp_outcome", {GRASPFLOW_PLUGIN_DIR});
+  runner.params("{object: " + object + "}");
+  auto d = world->make_data();
+  const int body = world->body_id("obj_" + object);
+  const auto end = std::int64_t(world->time() * 10);
+  for (std::int64_t k = 0; k <= end; ++k) {
+    world->state_at(k * 100'000'000, d.get());
+    GroundTruth gt;
+    GroundTruthObject o;
+    o.id = object;
+    o.pose_world = world->body_pose(d.get(), body);
+    gt.objects.push_back(o);
+    runner.push<GroundTruth>("ground_truth", gt, k * 100'000'000);
+  }
+  const RunResult r = runner.run();
+  EXPECT_TRUE(r.ok) << r.error;
+  return r.report.metrics.at("grasp_success").mean;
+}
+
+IkResult numeric_ik(const RobotModel& model, const Eigen::Isometry3d& tcp, const JointVector& seed) {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> jitter(0, 0.3);
+  const JointVector lo = model.lower(), hi = model.upper();
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    JointVector q = seed;
+    if (attempt > 0)
+      for (int j = 0; j < q.size(); ++j) q[j] += jitter(rng);
+    q = q.cwiseMax(lo).cwiseMin(hi);
+    for (int it = 0; it < 300; ++it) {
+      const Eigen::Isometry3d T = model.fk(q);
+      Eigen::Matrix<double, 6, 1> e;
+      e.head<3>() = tcp.translation() - T.translation();
+      const Eigen::AngleAxisd r(tcp.linear() * T.linear().transpose());
+      e.tail<3>() = r.angle() * r.axis();
+      if (e.norm() < 1e-7) break;
+      // Numeric Jacobian (central differences) of position and rotation.
+      Eigen::MatrixXd J(6, q.size());
+      for (int j = 0; j < q.size(); ++j) {
+        JointVector a = q, b = q;
+        a[j] += 1e-6, b[j] -= 1e-6;
+        const Eigen::Isometry3d Ta = model.fk(a), Tb = model.fk(b);
+        J.block<3, 1>(0, j) = (Ta.translation() - Tb.translation()) / 2e-6;
+        const Eigen::AngleAxisd dr(Ta.linear() * Tb.linear().transpose());
+        J.block<3, 1>(3, j) = dr.angle() * dr.axis() / 2e-6;
+      }
+      const double lambda = 1e-3;
+      const Eigen::MatrixXd JJt = J * J.transpose() + lambda * lambda * Eigen::MatrixXd::Identity(6, 6);
+      q += J.transpose() * JJt.ldlt().solve(e);
+      q = q.cwiseMax(lo).cwiseMin(hi);
+    }
+    if (position_error(model.fk(q), tcp) < 1e-5 && rotation_error(model.fk(q), tcp) < 1e-5) return {true, q, ""};
+  }
+  return {false, seed, "numeric IK did not converge"};
+}
+
+Eigen::Isometry3d tool_pose(const Eigen::Vector3d& p, const Eigen::Vector3d& z, const Eigen::Vector3d& x) {
+  const Eigen::Vector3d zn = z.normalized();
+  const Eigen::Vector3d xn = (x - x.dot(zn) * zn).normalized();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = xn;
+  T.linear().col(1) = zn.cross(xn);
+  T.linear().col(2) = zn;
+  T.translation() = p;
+  return T;
+}
+
+}  // namespace graspflow::arms::test
