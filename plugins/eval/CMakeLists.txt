@@ -15,3 +15,9 @@ if(GRASPFLOW_BUILD_TESTS)
   graspflow_add_test(eval_test SOURCES tests/eval_test.cpp LIBS graspflow_eval_core opencv_imgcodecs LABELS eval)
   add_dependencies(eval_test graspflow_eval)
 endif()
+
+# Training views (image, mask, depth) of one sim object for `graspflow train-views`
+# (tools/train_wood_cube.sh).
+add_executable(graspflow_render_views tools/render_views.cpp)
+target_link_libraries(graspflow_render_views PRIVATE graspflow_core CLI11::CLI11 opencv_imgcodecs)
+graspflow_warnings(graspflow_render_views)

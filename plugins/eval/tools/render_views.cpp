@@ -1,0 +1,93 @@
+// graspflow_render_views: training views of one object, rendered by a sim camera node, with the
+// object's mask and depth from the sensor's own ground truth — the input `graspflow train-views`
+// needs (image, --mask, --depth). Used by tools/train_wood_cube.sh.
+//
+// View i is rendered with the world randomised from seed + i (yaw and light jitter turn the object
+// and change the light); --offset moves the sensor in its mount frame, e.g. straight above the
+// object, so that the mask centroid — the centre the model's features point to — is the centre
+// of the object's top face.
+//
+//   graspflow_render_views --scene plugins/sim/scenes/ur5_kinect.xml --camera kinect --object wood_cube
+//       --offset -0.2,0,0,0,0,0 --count 12 --yaw-jitter 180 --light-jitter 0.2 --out /tmp/views
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "graspflow/testing.hpp"
+#include "graspflow/types/ground_truth.hpp"
+#include "graspflow/types/image.hpp"
+
+namespace fs = std::filesystem;
+
+int main(int argc, char** argv) {
+  CLI::App app{"Renders training views of one sim object: image, mask and depth per view (for graspflow train-views)"};
+  std::string scene, camera = "kinect", object, out_dir, plugin_dir;
+  std::vector<double> offset{0, 0, 0, 0, 0, 0};
+  int count = 12;
+  std::int64_t seed = 0;
+  double yaw_jitter = 0, light_jitter = 0, rgb_noise = 0;
+  app.add_option("--scene", scene, "MJCF scene file")->required()->check(CLI::ExistingFile);
+  app.add_option("--camera", camera, "model camera of the sim_rgbd_camera")->capture_default_str();
+  app.add_option("--object", object, "ground-truth id of the object (body obj_<id>)")->required();
+  app.add_option("--offset", offset, "sensor offset in the mount frame: x,y,z (m), roll,pitch,yaw (deg)")
+      ->delimiter(',')->expected(6);
+  app.add_option("--count", count, "views to render")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "view i uses seed + i")->capture_default_str();
+  app.add_option("--yaw-jitter", yaw_jitter, "+- degrees of object rotation about z")->capture_default_str();
+  app.add_option("--light-jitter", light_jitter, "relative light intensity jitter")->capture_default_str();
+  app.add_option("--rgb-noise", rgb_noise, "colour noise, grey levels")->capture_default_str();
+  app.add_option("--plugin-path", plugin_dir, "directory of libgraspflow_sim.so (default: the search path)");
+  app.add_option("--out", out_dir, "output directory")->required();
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    fs::create_directories(out_dir);
+    char off[200];
+    std::snprintf(off, sizeof off, "[%.9g, %.9g, %.9g, %.9g, %.9g, %.9g]", offset[0], offset[1], offset[2], offset[3],
+                  offset[4], offset[5]);
+    Eigen::Vector3d size = Eigen::Vector3d::Zero();
+    for (int i = 0; i < count; ++i) {
+      std::vector<std::string> dirs;
+      if (!plugin_dir.empty()) dirs.push_back(plugin_dir);
+      graspflow::testing::NodeRunner runner("sim_rgbd_camera", dirs);
+      runner.params("{scene: '" + fs::absolute(scene).string() + "', camera: " + camera + ", offset: " + off +
+                    ", seed: " + std::to_string(seed + i) + ", yaw_jitter: " + std::to_string(yaw_jitter) +
+                    ", light_jitter: " + std::to_string(light_jitter) + ", rgb_noise: " + std::to_string(rgb_noise) +
+                    ", count: 1}");
+      const auto result = runner.run();
+      if (!result.ok) throw std::runtime_error("view " + std::to_string(i) + ": " + result.error);
+      const auto& image = runner.outputs("rgb").back().get<graspflow::Image>();
+      const auto& depth = runner.outputs("depth").back().get<graspflow::DepthImage>().depth;
+      const auto& gt = runner.outputs("ground_truth").back().get<graspflow::GroundTruth>();
+      const graspflow::GroundTruthObject* o = nullptr;
+      for (const auto& g : gt.objects)
+        if (g.id == object) o = &g;
+      if (!o) throw std::runtime_error("no object '" + object + "' in the ground truth of '" + scene + "'");
+      if (o->mask.empty() || cv::countNonZero(o->mask) == 0)
+        throw std::runtime_error("view " + std::to_string(i) + ": '" + object + "' is not visible");
+      size = o->size;
+      char stem[32];
+      std::snprintf(stem, sizeof stem, "%03d", i);
+      const fs::path base = fs::path(out_dir) / stem;
+      // Depth in millimetres, 16 bit, 0 = unknown: what train-views reads (--depth).
+      cv::Mat mm(depth.size(), CV_16U);
+      for (int y = 0; y < depth.rows; ++y)
+        for (int x = 0; x < depth.cols; ++x) {
+          const float d = depth.at<float>(y, x);
+          mm.at<std::uint16_t>(y, x) = std::isfinite(d) ? cv::saturate_cast<std::uint16_t>(d * 1000.0f) : 0;
+        }
+      if (!cv::imwrite(base.string() + ".png", image.mat) || !cv::imwrite(base.string() + "_mask.png", o->mask) ||
+          !cv::imwrite(base.string() + "_depth.png", mm))
+        throw std::runtime_error("cannot write into '" + out_dir + "'");
+    }
+    std::ofstream(fs::path(out_dir) / "object_size.txt") << size.x() << ',' << size.y() << ',' << size.z() << '\n';
+    std::printf("wrote %d views of '%s' (size %.3f x %.3f x %.3f m) to %s\n", count, object.c_str(), size.x(), size.y(),
+                size.z(), out_dir.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "graspflow_render_views: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
