@@ -12,7 +12,7 @@ add_dependencies(arms_sink_test graspflow_arms)
 # MJCF models against the DH models (Debian libmujoco-dev).
 find_package(mujoco QUIET)
 if(mujoco_FOUND)
-  graspflow_add_test(arms_mjcf_test SOURCES mjcf_test.cpp LIBS graspflow_arms_lib mujoco::mujoco LABELS arms)
+  graspflow_add_test(arms_mjcf_test SOURCES mjcf_test.cpp LIBS graspflow_arms_sim mujoco::mujoco LABELS arms)
 endif()
 
 # The sim backend and the scripted grasps of the four cells (physics only; grasp_outcome from the

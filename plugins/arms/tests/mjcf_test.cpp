@@ -7,6 +7,9 @@
 
 #include "ik.hpp"
 #include "robot_model.hpp"
+#include "sim_backend.hpp"
+
+#include <cstdio>
 
 namespace graspflow::arms {
 namespace {
@@ -63,6 +66,48 @@ TEST(Mjcf, Ur5ForwardKinematicsEqualsTheDhModel) {
     const Eigen::Vector3d site(mj.d->site_xpos[3 * tcp], mj.d->site_xpos[3 * tcp + 1], mj.d->site_xpos[3 * tcp + 2]);
     EXPECT_LT((site - dh.fk(q).translation()).norm(), 1e-3) << n;
   }
+}
+
+// The other three arms: every DH joint by its MJCF name (sim_arm_config), flange body and TCP site,
+// at 100 random configurations within the joint limits.
+void expect_fk_matches(const std::string& file, RobotModel dh, const SimArmConfig& cfg, double tcp_offset) {
+  Model mj(std::string(GRASPFLOW_SOURCE_DIR) + "/plugins/arms/models/" + file);
+  ASSERT_NE(mj.m, nullptr) << mj.error;
+  dh.tool = Eigen::Isometry3d::Identity();
+  dh.tool.translation().z() = tcp_offset;
+  const int tcp = mj_name2id(mj.m, mjOBJ_SITE, cfg.tcp_site.c_str());
+  ASSERT_GE(tcp, 0) << cfg.tcp_site;
+  std::mt19937 rng(7);
+  double worst_p = 0, worst_r = 0;
+  for (int n = 0; n < 100; ++n) {
+    JointVector q(dh.dof());
+    for (int j = 0; j < dh.dof(); ++j) {
+      q[j] = std::uniform_real_distribution<double>(dh.joints[j].lower, dh.joints[j].upper)(rng);
+      const int jid = mj_name2id(mj.m, mjOBJ_JOINT, cfg.joints[j].c_str());
+      ASSERT_GE(jid, 0) << cfg.joints[j];
+      mj.d->qpos[mj.m->jnt_qposadr[jid]] = q[j];
+    }
+    mj_kinematics(mj.m, mj.d);
+    const Eigen::Isometry3d flange = body_pose(mj.m, mj.d, cfg.flange_body.c_str());
+    worst_p = std::max(worst_p, position_error(flange, dh.flange(q)));
+    worst_r = std::max(worst_r, rotation_error(flange, dh.flange(q)));
+    const Eigen::Vector3d site(mj.d->site_xpos[3 * tcp], mj.d->site_xpos[3 * tcp + 1], mj.d->site_xpos[3 * tcp + 2]);
+    worst_p = std::max(worst_p, (site - dh.fk(q).translation()).norm());
+  }
+  EXPECT_LT(worst_p, 1e-3);
+  EXPECT_LT(worst_r, 0.1 * 3.14159 / 180);
+  std::printf("%s: largest FK difference %.2e m, %.2e deg over 100 configurations\n", file.c_str(), worst_p,
+              worst_r * 180 / 3.14159265);
+}
+
+TEST(Mjcf, Ur10eForwardKinematicsEqualsTheDhModel) {
+  expect_fk_matches("ur10e_rg6.xml", ur10e(), sim_arm_config("ur10e"), 0.225);
+}
+TEST(Mjcf, WamForwardKinematicsEqualsTheDhModel) {
+  expect_fk_matches("wam_barretthand.xml", barrett_wam(), sim_arm_config("wam"), 0.16);
+}
+TEST(Mjcf, Rt100ForwardKinematicsEqualsTheDhModel) {
+  expect_fk_matches("rt100_gripper.xml", umi_rt100(), sim_arm_config("rt100"), 0.09);
 }
 
 // Position control holds the thesis' ready pose against gravity, and the gripper actuator
