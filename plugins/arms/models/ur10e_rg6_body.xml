@@ -27,8 +27,9 @@
                 <!-- the last DH frame: the flange -->
                 <body name="tool0" pos="0 0 0.11655">
                   <!-- eye-in-hand camera of the binpick cell (IDS UI-5480CP, 12 mm lens: fovy 19.96 deg), looking along the
-                       flange z; optical frame = tool0. -->
-                  <camera name="eye_in_hand" pos="0 0 0" xyaxes="1 0 0 0 -1 0" fovy="19.96"/>
+                       flange z, 75 mm beside the flange axis so that the gripper stays out of its view; optical frame =
+                       tool0 shifted by (0.075, 0, 0). -->
+                  <camera name="eye_in_hand" pos="0.075 0 0" xyaxes="1 0 0 0 -1 0" fovy="19.96"/>
                   <!-- RG6: quick changer and body ~0.16 m, fingers to 0.225 m; stroke 160 mm, 80 mm per jaw -->
                   <geom type="cylinder" size="0.045 0.01" pos="0 0 0.01" rgba="0.2 0.2 0.2 1"/>
                   <geom type="box" size="0.035 0.1 0.035" pos="0 0 0.065" rgba="0.85 0.85 0.85 1"/>

@@ -102,13 +102,14 @@ TEST(SimMounts, EyeInHandBodyMountEqualsTheFlangeCameraAndTheRigKeepsItsBaseline
       EXPECT_LT(((gt.world_T_sensor * o.pose_sensor).matrix() - o.pose_world.matrix()).norm(), 1e-9) << o.id;
     return pose;
   };
-  // tool0 looks down (z down); its camera eye_in_hand is the same optical frame.
-  const auto on_body = pose("sim_mono_camera", "binpick_ur10e.xml", "body: tool0, fovy: 19.96");
+  // tool0 (the UR10e flange at the shot pose) looks down (z down); its camera eye_in_hand is the
+  // same optical frame 75 mm beside the flange axis (out of the gripper's way).
+  const auto on_body = pose("sim_mono_camera", "binpick_ur10e.xml", "body: tool0, fovy: 19.96, offset: [0.075, 0, 0, 0, 0, 0]");
   const auto on_camera = pose("sim_mono_camera", "binpick_ur10e.xml", "camera: eye_in_hand");
   EXPECT_LT((on_body.matrix() - on_camera.matrix()).norm(), 1e-6);
   EXPECT_LT((on_body.linear().col(2) - Eigen::Vector3d(0, 0, -1)).norm(), 1e-6);
   // An offset moves the sensor in the mount's frame: 5 cm along the optical axis = 5 cm down.
-  const auto offset = pose("sim_mono_camera", "binpick_ur10e.xml", "body: tool0, fovy: 19.96, offset: [0, 0, 0.05, 0, 0, 0]");
+  const auto offset = pose("sim_mono_camera", "binpick_ur10e.xml", "body: tool0, fovy: 19.96, offset: [0.075, 0, 0.05, 0, 0, 0]");
   EXPECT_NEAR(on_body.translation().z() - offset.translation().z(), 0.05, 1e-9);
   // Handover rig: the ToF sits 6 cm to the right of the lab camera, axes parallel.
   const auto lab = pose("sim_mono_camera", "handover.xml", "camera: lab_camera");
