@@ -6,6 +6,7 @@ add_library(graspflow_core SHARED
   src/graph_validate.cpp
   src/plugin_registry.cpp
   src/scheduler.cpp
+  src/scheduler_sync.cpp
   src/report.cpp
   src/testing.cpp)
 add_library(graspflow::core ALIAS graspflow_core)

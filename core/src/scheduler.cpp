@@ -234,10 +234,6 @@ class Scheduler {
     return true;
   }
 
-  void drop_front(EdgeRt& e) {
-    e.q.pop_front();
-    ++e.stats.dropped;
-  }
 
   bool try_take(NodeRt& n, Task& task) {
     if (n.running || n.finished) return false;
@@ -259,9 +255,9 @@ class Scheduler {
     if (!outputs_have_room(n) || !back_edges_ready(n)) return false;
     bool ready = false;
     switch (n.m->sync) {
-      case SyncPolicy::Exact: ready = take_exact(n, task); break;
-      case SyncPolicy::Nearest: ready = take_nearest(n, task); break;
-      case SyncPolicy::Latest: ready = take_latest(n, task); break;
+      case SyncPolicy::Exact: ready = take_exact(n, edges_, task); break;
+      case SyncPolicy::Nearest: ready = take_nearest(n, edges_, task); break;
+      case SyncPolicy::Latest: ready = take_latest(n, edges_, task); break;
     }
     if (!ready) {
       if (cannot_fire_again(n)) finish(n);
@@ -283,106 +279,6 @@ class Scheduler {
     auto ended = [&](int p) { return edges_[n.in_edge[p]].closed && edges_[n.in_edge[p]].q.empty(); };
     if (n.m->sync == SyncPolicy::Exact) return std::any_of(n.fwd_inputs.begin(), n.fwd_inputs.end(), ended);
     return n.primary < 0 || ended(n.primary);
-  }
-
-  bool take_exact(NodeRt& n, Task& task) {
-    while (true) {
-      Timestamp tmax = std::numeric_limits<Timestamp>::min();
-      for (int p : n.fwd_inputs) {
-        const EdgeRt& e = edges_[n.in_edge[p]];
-        if (e.q.empty()) return false;
-        tmax = std::max(tmax, e.q.front().packet.timestamp());
-      }
-      bool dropped = false;
-      for (int p : n.fwd_inputs) {
-        EdgeRt& e = edges_[n.in_edge[p]];
-        while (!e.q.empty() && e.q.front().packet.timestamp() < tmax) {
-          drop_front(e);  // no partner can come: streams are ordered
-          dropped = true;
-        }
-      }
-      if (dropped) continue;
-      task = Task{};
-      task.ts = tmax;
-      task.inputs.resize(n.in_edge.size());
-      for (int p : n.fwd_inputs) pop_into(edges_[n.in_edge[p]], task, p);
-      return true;
-    }
-  }
-
-  bool take_nearest(NodeRt& n, Task& task) {
-    EdgeRt& pe = edges_[n.in_edge[n.primary]];
-    while (!pe.q.empty()) {
-      const Timestamp t = pe.q.front().packet.timestamp();
-      std::vector<std::pair<int, int>> choice;  // (port, index in its queue), -1: no value
-      for (int p : n.fwd_inputs) {
-        if (p == n.primary) continue;
-        EdgeRt& e = edges_[n.in_edge[p]];
-        while (e.q.size() >= 2 && e.q[1].packet.timestamp() <= t) drop_front(e);
-        if (e.q.empty()) {
-          if (!e.closed) return false;
-          choice.push_back({p, -1});
-          continue;
-        }
-        if (e.q[0].packet.timestamp() < t && e.q.size() < 2 && !e.closed) return false;  // a closer one may come
-        int best = 0;
-        if (e.q.size() >= 2 && std::llabs(e.q[1].packet.timestamp() - t) < std::llabs(e.q[0].packet.timestamp() - t))
-          best = 1;
-        choice.push_back({p, best});
-      }
-      bool in_tolerance = true;
-      for (auto [p, i] : choice)
-        if (i >= 0 && std::llabs(edges_[n.in_edge[p]].q[i].packet.timestamp() - t) > n.m->tolerance_ns)
-          in_tolerance = false;
-      if (!in_tolerance) {
-        drop_front(pe);  // nothing near enough: this primary packet cannot be used
-        continue;
-      }
-      task = Task{};
-      task.ts = t;
-      task.inputs.resize(n.in_edge.size());
-      pop_into(pe, task, n.primary);
-      for (auto [p, i] : choice) {
-        if (i < 0) continue;
-        EdgeRt& e = edges_[n.in_edge[p]];
-        if (i == 1) e.q.pop_front();  // the older one lost to a nearer one
-        // The chosen packet stays for the next primary packet, but its frame is released now.
-        Entry& chosen = e.q.front();
-        task.inputs[p] = chosen.packet;
-        for (auto& tk : chosen.tickets) task.tickets.push_back(std::move(tk));
-        chosen.tickets.clear();
-      }
-      return true;
-    }
-    return false;
-  }
-
-  bool take_latest(NodeRt& n, Task& task) {
-    EdgeRt& pe = edges_[n.in_edge[n.primary]];
-    if (pe.q.empty()) return false;
-    task = Task{};
-    task.ts = pe.q.front().packet.timestamp();
-    task.inputs.resize(n.in_edge.size());
-    pop_into(pe, task, n.primary);
-    for (int p : n.fwd_inputs) {
-      if (p == n.primary) continue;
-      EdgeRt& e = edges_[n.in_edge[p]];
-      while (!e.q.empty()) {
-        Entry& front = e.q.front();
-        if (!front.packet.empty()) n.held[p] = front.packet;
-        for (auto& tk : front.tickets) task.tickets.push_back(std::move(tk));
-        e.q.pop_front();
-      }
-      task.inputs[p] = n.held[p];
-    }
-    return true;
-  }
-
-  void pop_into(EdgeRt& e, Task& task, int port) {
-    Entry& front = e.q.front();
-    task.inputs[port] = std::move(front.packet);
-    for (auto& tk : front.tickets) task.tickets.push_back(std::move(tk));
-    e.q.pop_front();
   }
 
   void take_back_inputs(NodeRt& n, Task& task) {

@@ -78,6 +78,13 @@ struct NodeRt {
   Histogram latency;
 };
 
+// Synchronisation policies (scheduler_sync.cpp): true when `n` can fire, with its inputs in `task`.
+bool take_exact(NodeRt& n, std::vector<EdgeRt>& edges, Task& task);
+bool take_nearest(NodeRt& n, std::vector<EdgeRt>& edges, Task& task);
+bool take_latest(NodeRt& n, std::vector<EdgeRt>& edges, Task& task);
+void pop_into(EdgeRt& e, Task& task, int port);
+void drop_front(EdgeRt& e);  // counted as dropped
+
 class TaskContext final : public NodeContext {
  public:
   // `metrics` collects what start()/stop() record (no task then).
