@@ -33,12 +33,15 @@ install_deps() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
-# build DIR [cmake args...]
+# build DIR [cmake args...] [-- ninja targets...]
 build() {
   local dir=$1
   shift
-  cmake -S . -B "$dir" -G Ninja "$@" >/dev/null
-  ninja -C "$dir" -j "$JOBS"
+  local cmake_args=() targets=()
+  while [ $# -gt 0 ] && [ "$1" != "--" ]; do cmake_args+=("$1"); shift; done
+  [ $# -gt 0 ] && shift && targets=("$@")
+  cmake -S . -B "$dir" -G Ninja "${cmake_args[@]}" >/dev/null
+  ninja -C "$dir" -j "$JOBS" "${targets[@]}"
 }
 
 case "${1:-run}" in
@@ -61,7 +64,9 @@ case "${1:-run}" in
     build build-asan -DCMAKE_BUILD_TYPE=Debug -DGRASPFLOW_SANITIZE=address,undefined -DGRASPFLOW_BUILD_BENCHMARKS=OFF
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir build-asan -j "$JOBS" --output-on-failure -LE sdk
-    build build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRASPFLOW_SANITIZE=thread -DGRASPFLOW_BUILD_BENCHMARKS=OFF
+    # TSan is for the scheduler's threads: build only what its tests need.
+    build build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRASPFLOW_SANITIZE=thread -DGRASPFLOW_BUILD_BENCHMARKS=OFF \
+      -- scheduler_test
     TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
       ctest --test-dir build-tsan -j "$JOBS" --output-on-failure -L scheduler
     ;;
