@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <opencv2/core.hpp>
 
+#include "graspflow/did_you_mean.hpp"
+
 namespace graspflow::sim {
 
 namespace {
@@ -68,18 +70,15 @@ void SensorNode::start_sensor(NodeContext& ctx, int render_w, int render_h) {
     body_ = world_->body_id(body);
     if (body_ < 0) {
       const auto bodies = world_->names(mjOBJ_BODY);
-      const std::string hint = closest_name(body, bodies);
-      fail(ctx, "body", "no body '" + body + "' in '" + scene + "'" +
-                            (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; bodies: " + join(bodies));
+      fail(ctx, "body", "no body '" + body + "' in '" + scene + "'" + did_you_mean(body, bodies) + "; bodies: " + join(bodies));
     }
     if (fovy_deg_ <= 0) fail(ctx, "fovy", "a sensor mounted on a body needs its field of view (fovy > 0)");
   } else {
     camera_ = world_->camera_id(camera);
     if (camera_ < 0) {
       const auto cameras = world_->names(mjOBJ_CAMERA);
-      const std::string hint = closest_name(camera, cameras);
-      fail(ctx, "camera", "no camera '" + camera + "' in '" + scene + "'" +
-                              (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; cameras: " + join(cameras));
+      fail(ctx, "camera", "no camera '" + camera + "' in '" + scene + "'" + did_you_mean(camera, cameras) + "; cameras: " +
+                              join(cameras));
     }
     if (fovy_deg_ <= 0) fovy_deg_ = world_->camera_fovy_deg(camera_);
   }

@@ -171,7 +171,4 @@ class GRASPFLOW_SIM_API World {
 // Installs a MuJoCo error handler that throws SimError instead of exiting the process (once).
 GRASPFLOW_SIM_API void install_error_handler();
 
-// Levenshtein-closest candidate ("" when nothing is close), for did-you-mean hints.
-GRASPFLOW_SIM_API std::string closest_name(const std::string& word, const std::vector<std::string>& candidates);
-
 }  // namespace graspflow::sim

@@ -167,6 +167,14 @@ TEST(SimRgbdCamera, BadParametersNameTheNodeAndParameter) {
   }
   {
     auto runner = plugin_node("sim_mono_camera");
+    runner.params("{scene: '" + scene("ur5_kinect.xml") + "', body: base_lnk, fovy: 40, count: 1}");
+    const auto r = runner.run();
+    EXPECT_FALSE(r.ok);
+    EXPECT_NE(r.error.find("parameter 'body'"), std::string::npos) << r.error;
+    EXPECT_NE(r.error.find("did you mean 'base_link'"), std::string::npos) << r.error;
+  }
+  {
+    auto runner = plugin_node("sim_mono_camera");
     runner.params("{scene: '" + scene("ur5_kinect.xml") + "', body: base_link, count: 1}");
     const auto r = runner.run();
     EXPECT_FALSE(r.ok);
