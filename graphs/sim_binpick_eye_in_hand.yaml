@@ -1,7 +1,8 @@
 graph: sim_binpick_eye_in_hand
-description: The binpick_ur10e cell's eye-in-hand camera (mounted on tool0) at the shot pose over the bin
+description: The binpick_ur10e cell's eye-in-hand camera (the arm model's wrist camera, 75 mm beside the tool0 axis) at the shot pose over the bin
 nodes:
-  camera: {type: sim_mono_camera, params: {scene: ../plugins/sim/scenes/binpick_ur10e.xml, body: tool0, fovy: 19.96, encoding: bgr8}}
+  # camera: eye_in_hand, not body: tool0 -- a sensor on the flange axis looks through the RG6.
+  camera: {type: sim_mono_camera, params: {scene: ../plugins/sim/scenes/binpick_ur10e.xml, camera: eye_in_hand, encoding: bgr8}}
   view: {type: sim_view_stats, params: {prefix: "eye_in_hand.", min_visible: 0.3}}
 edges:
   - camera.ground_truth -> view.ground_truth
