@@ -11,8 +11,11 @@ description: ur5_kinect cell - frames and the simulated Kinect v2
 nodes:
   # Kinect v2 colour camera (640x480, fx = fy = 589.37 from the thesis' camera_info) with
   # registered metric depth. Depth noise 1.5 mm (Kinect v2 at about 0.8 m), colour noise 2 grey levels.
+  # 12 s of simulation at 10 fps: the arm steps the physics through its ~10 s pick, and the frames
+  # after it show grasp_outcome whether the cube stayed up (the Kinect's 30 fps would triple the
+  # renders and change nothing the graphs measure).
   kinect: {type: sim_rgbd_camera, params: {scene: ../../plugins/sim/scenes/ur5_kinect.xml, camera: kinect,
-                                          noise: 0.0015, rgb_noise: 2, count: 60}}
+                                          noise: 0.0015, rgb_noise: 2, fps: 10, count: 120}}
 frames:
   - {parent: world, child: base_link}
   - {parent: base_link, child: kinect_optical, translation: [0.4, 0, 1.0],

@@ -14,6 +14,11 @@ graspflow_add_plugin(eval SOURCES src/plugin.cpp src/pose_error_node.cpp src/dra
 if(GRASPFLOW_BUILD_TESTS)
   graspflow_add_test(eval_test SOURCES tests/eval_test.cpp LIBS graspflow_eval_core opencv_imgcodecs LABELS eval)
   add_dependencies(eval_test graspflow_eval)
+  # The shipped ur5_kinect graphs, a few frames each (needs the sim, features, recognition,
+  # color, geometry and arms plugins).
+  graspflow_add_test(ur5_kinect_graph_test SOURCES tests/ur5_kinect_graph_test.cpp LABELS graphs)
+  add_dependencies(ur5_kinect_graph_test graspflow_eval graspflow_geometry graspflow_sim graspflow_features
+                   graspflow_recognition graspflow_color graspflow_arms)
 endif()
 
 # Training views (image, mask, depth) of one sim object for `graspflow train-views`
@@ -21,3 +26,13 @@ endif()
 add_executable(graspflow_render_views tools/render_views.cpp)
 target_link_libraries(graspflow_render_views PRIVATE graspflow_core CLI11::CLI11 opencv_imgcodecs)
 graspflow_warnings(graspflow_render_views)
+
+# `graspflow table3 ...` runs this executable (found next to the graspflow CLI in bin/). Its
+# defaults point into the source tree's graphs/ and this plugin's scene variant; installed
+# copies take --graphs and --hard-scene.
+add_executable(graspflow-table3 tools/table3.cpp tools/table3_plot.cpp)
+target_link_libraries(graspflow-table3 PRIVATE graspflow_core CLI11::CLI11 opencv_imgproc opencv_imgcodecs)
+target_compile_definitions(graspflow-table3 PRIVATE
+  GRASPFLOW_DEFAULT_GRAPHS="${PROJECT_SOURCE_DIR}/graphs"
+  GRASPFLOW_DEFAULT_HARD_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/scenes/ur5_kinect_wood_table.xml")
+graspflow_warnings(graspflow-table3)

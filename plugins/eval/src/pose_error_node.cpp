@@ -32,6 +32,10 @@ class PoseError : public Node {
     c.input<GroundTruth>("ground_truth", "from a sim sensor");
     c.param<std::string>("object", "", "ground-truth id to evaluate; empty: every pose whose id is a ground-truth object");
     c.param<std::string>("prefix", "", "prepended to the metric names (several pose_error nodes in one graph)");
+    c.param<double>("rest_tolerance", 0.01,
+                    "m: frames count only while the object is within this of where it was first seen (a cube in "
+                    "the gripper is not what Table 3 measures); 0: every frame")
+        .range(0, 100);
     c.param<double>("lift_height", 0.05, "m above the first sighting that counts as lifted, for the log at stop")
         .range(0, 10);
     return c;
@@ -41,18 +45,21 @@ class PoseError : public Node {
     object_ = ctx.params().get<std::string>("object");
     prefix_ = ctx.params().get<std::string>("prefix");
     lift_height_ = ctx.params().get<double>("lift_height");
+    rest_tolerance_ = ctx.params().get<double>("rest_tolerance");
   }
 
   void process(NodeContext& ctx) override {
     const auto& poses = ctx.in<ObjectPoses>("objects");
     const auto& gt = ctx.in<GroundTruth>("ground_truth");
     track_lift(gt);
+    if (!at_rest(gt)) return;
     bool detected = false;
     if (!poses.objects.empty()) {
       if (poses.frame_id.empty()) throw std::invalid_argument("input 'objects' has no frame_id");
       const Eigen::Isometry3d T = frame_T_world(ctx.frames(), poses.frame_id, gt);
       for (const auto& e : position_errors(poses, gt, T)) {
         if (!object_.empty() && e.id != object_) continue;
+        if (rest_tolerance_ > 0 && moved(e.id, gt)) continue;
         detected = true;
         const Eigen::Vector3d d = e.delta() * 1000.0;
         ctx.record(prefix_ + "position_error_mm", d.norm());
@@ -77,7 +84,7 @@ class PoseError : public Node {
   void stop(NodeContext& ctx) override {
     if (frames_ == 0) return;
     char b[256];
-    std::snprintf(b, sizeof b, "%s in %lld of %lld frames", object_.empty() ? "objects found" : ("'" + object_ + "' found").c_str(),
+    std::snprintf(b, sizeof b, "%s in %lld of %lld frames at rest", object_.empty() ? "objects found" : ("'" + object_ + "' found").c_str(),
                   static_cast<long long>(found_), static_cast<long long>(frames_));
     std::string msg = b;
     if (found_) {
@@ -97,17 +104,26 @@ class PoseError : public Node {
  private:
   void track_lift(const GroundTruth& gt) {
     for (const auto& g : gt.objects) {
-      const double z = g.pose_world.translation().z();
+      const Eigen::Vector3d p = g.pose_world.translation();
       auto it = heights_.find(g.id);
-      if (it == heights_.end()) heights_[g.id] = {z, z};
-      else it->second.max = std::max(it->second.max, z);
+      if (it == heights_.end()) heights_[g.id] = {p.z(), p.z(), p};
+      else it->second.max = std::max(it->second.max, p.z());
     }
   }
+  bool moved(const std::string& id, const GroundTruth& gt) const {
+    const auto it = heights_.find(id);
+    for (const auto& g : gt.objects)
+      if (g.id == id && it != heights_.end()) return (g.pose_world.translation() - it->second.first_seen).norm() > rest_tolerance_;
+    return false;
+  }
+  // The frame counts when the evaluated object (with `object` set) still rests where it was first seen.
+  bool at_rest(const GroundTruth& gt) const { return object_.empty() || rest_tolerance_ <= 0 || !moved(object_, gt); }
   struct Height {
     double rest = 0, max = 0;
+    Eigen::Vector3d first_seen = Eigen::Vector3d::Zero();
   };
   std::string object_, prefix_;
-  double lift_height_ = 0.05, sum_mm_ = 0, max_mm_ = 0;
+  double lift_height_ = 0.05, rest_tolerance_ = 0.01, sum_mm_ = 0, max_mm_ = 0;
   std::int64_t frames_ = 0, found_ = 0;
   std::map<std::string, Height> heights_;
 };

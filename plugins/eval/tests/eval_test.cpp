@@ -94,6 +94,10 @@ TEST(PoseErrorNode, RecordsSignedAndEuclideanErrorsAndDetection) {
   r.push("objects", estimate("cam_optical", {-0.2 + 0.003, -0.004, 0.78 + 0.012}), 1).push("ground_truth", gt, 1);
   r.push("objects", gf::ObjectPoses{{}, "cam_optical"}, 2).push("ground_truth", gt, 2);
   r.push("objects", estimate("cam_optical", {0.2, 0, 0.78}, "other"), 3).push("ground_truth", gt, 3);
+  // Frame 4: the cube is in the gripper, 0.2 m up: not a frame at rest, so not counted.
+  auto lifted = gt;
+  lifted.objects[0].pose_world.translation().z() += 0.2;
+  r.push("objects", estimate("cam_optical", {-0.2, 0, 0.58}), 4).push("ground_truth", lifted, 4);
   const auto res = r.run();
   ASSERT_TRUE(res.ok) << res.error;
   const auto& m = res.report.metrics;
@@ -105,8 +109,11 @@ TEST(PoseErrorNode, RecordsSignedAndEuclideanErrorsAndDetection) {
   EXPECT_EQ(m.at("detected").count, 3);
   EXPECT_NEAR(m.at("detected").sum, 1.0, 1e-12);
   bool summary = false;
-  for (const auto& l : r.logs()) summary |= l.message.find("'cube' found in 1 of 3 frames") != std::string::npos;
+  for (const auto& l : r.logs()) summary |= l.message.find("'cube' found in 1 of 3 frames at rest") != std::string::npos;
   EXPECT_TRUE(summary);
+  bool lift = false;
+  for (const auto& l : r.logs()) lift |= l.message.find("'cube' was lifted: highest 0.200 m") != std::string::npos;
+  EXPECT_TRUE(lift);
 }
 
 TEST(DrawDetectionsNode, WritesTheLastFrameWithAFindAndRejectsBadPatterns) {
