@@ -43,11 +43,13 @@ std::vector<std::string> jitter(const Options& o, int index, std::int64_t seed) 
           "kinect.light_jitter=" + std::to_string(paper ? 0.0 : o.light_jitter)};
 }
 
+// `yaml` is graph text resolved against `base_dir`, or with an empty base_dir the path of a graph file.
 gf::RunResult run(const gf::PluginRegistry& reg, const std::string& yaml, const std::string& base_dir,
                   const std::vector<std::string>& overrides, const Options& o) {
   gf::LoadOptions lo;
   lo.overrides = overrides;
-  const auto g = gf::load_graph_text(yaml, "table3.yaml", reg, lo, base_dir);
+  const auto g = base_dir.empty() ? gf::load_graph_file(yaml, reg, lo)
+                                  : gf::load_graph_text(yaml, "table3.yaml", reg, lo, base_dir);
   if (!g.ok()) {
     std::string e;
     for (const auto& d : g.diagnostics)
@@ -143,19 +145,25 @@ int main(int argc, char** argv) {
         series.push_back(std::move(s));
       }
     std::string md = t3::markdown(series, setup);
+    // Written before the (long) grasp runs, so a failure there keeps the accuracy results.
+    const auto write_md = [&] { std::ofstream(fs::path(o.out) / "table3.md") << md; };
+    write_md();
+    std::ofstream(fs::path(o.out) / "table3.csv") << t3::csv(series);
+    const std::string png = (fs::path(o.out) / "table3.png").string();
+    if (!t3::plot(series, png)) throw std::runtime_error("cannot write " + png);
 
     if (o.grasps > 0) {
       std::vector<t3::Grasps> grasps;
       for (const auto& [m, paper] : methods) {
         (void)paper;
         t3::Grasps g{m};
-        const std::string yaml = "graph: table3_grasp_" + m + "\ninclude: [ur5_kinect_" + m + ".yaml]\n";
+        const std::string file = (graphs / ("ur5_kinect_" + m + ".yaml")).string();
         for (int i = 1; i <= o.grasps; ++i) {
           progress(i - 1, o.grasps, "grasp / " + m);
           auto ov = jitter(o, i, o.seed + i - 1);
           ov.push_back("draw.path=" + (fs::path(o.out) / ("grasp_" + m + "_%03d.png")).string());
           ov.push_back("draw.every=1000000");  // the first frame only: where the cube was found
-          const auto r = run(reg, yaml, graphs.string(), ov, o);
+          const auto r = run(reg, file, "", ov, o);
           if (!r.ok) throw std::runtime_error("grasp " + m + ", run " + std::to_string(i) + ": " + r.error);
           ++g.runs;
           g.success += metric(r.report, "grasp_success", 0) > 0.5;
@@ -168,11 +176,8 @@ int main(int argc, char** argv) {
                                                   std::to_string(o.seed) + ".." + std::to_string(o.seed + o.grasps - 1) +
                                                   ", same jitter), full graphs with the simulated UR5 + 2F-85");
     }
+    write_md();
     std::cout << md;
-    std::ofstream(fs::path(o.out) / "table3.md") << md;
-    std::ofstream(fs::path(o.out) / "table3.csv") << t3::csv(series);
-    const std::string png = (fs::path(o.out) / "table3.png").string();
-    if (!t3::plot(series, png)) throw std::runtime_error("cannot write " + png);
     std::cout << "\nwrote " << (fs::path(o.out) / "table3.md").string() << ", table3.csv, table3.png\n";
   } catch (const std::exception& e) {
     std::cerr << "\ngraspflow table3: error: " << e.what() << "\n";
