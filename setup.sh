@@ -62,7 +62,8 @@ case "${1:-run}" in
   sanitize)
     install_deps
     build build-asan -DCMAKE_BUILD_TYPE=Debug -DGRASPFLOW_SANITIZE=address,undefined -DGRASPFLOW_BUILD_BENCHMARKS=OFF
-    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    LSAN_OPTIONS=suppressions=$PWD/tools/sanitizers/lsan.supp ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir build-asan -j "$JOBS" --output-on-failure -LE sdk
     # TSan is for the scheduler's threads: build only what its tests need.
     build build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRASPFLOW_SANITIZE=thread -DGRASPFLOW_BUILD_BENCHMARKS=OFF \

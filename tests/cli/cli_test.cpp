@@ -17,7 +17,10 @@ struct Result {
   std::string out, err;
 };
 
-std::string tmp(const std::string& name) { return ::testing::TempDir() + "cli_" + name; }
+// Per test: ctest runs the test cases as parallel processes, which must not share files.
+std::string tmp(const std::string& name) {
+  return ::testing::TempDir() + "cli_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name;
+}
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
@@ -88,7 +91,7 @@ TEST(Cli, ValidateExitCodes) {
       << r.err;
   r = cli("validate " + tmp("missing.yaml"));
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("cli_missing.yaml: error: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(tmp("missing.yaml") + ": error: cannot read graph file"), std::string::npos) << r.err;
 }
 
 TEST(Cli, RunWritesTheReportWithOverridesApplied) {
