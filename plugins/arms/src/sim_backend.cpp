@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -299,14 +300,23 @@ void SimArmBackend::send_gripper(const GripperCommand& cmd) {
 }
 
 void SimArmBackend::do_wait_gripper(double timeout_s) {
-  int still = 0;
-  // Done when the ramp has run out and the fingers have been still for 40 ms (stalled on an
-  // object or at the commanded width).
+  // Done when the ramp has run out and the opening stayed within 0.5 mm for 40 ms: stalled on an
+  // object or at the commanded width. A window, not the finger speed, because fingers squeezing a
+  // light part chatter by a few hundredths of a millimetre at speeds a speed threshold would
+  // call moving, as a real gripper's "stopped" flag would not.
+  const std::size_t window = std::size_t(std::ceil(0.04 / world_->timestep()));
+  std::deque<double> widths;
   const bool done = world_->advance_until(
       [&](const mjModel*, const mjData* d) {
         const bool ramping = grip_rate_ > 0 && (d->time - grip_t0_) * grip_rate_ < std::abs(grip_to_ - grip_from_);
-        still = (!ramping && finger_speed(d) < 0.005) ? still + 1 : 0;
-        return still * world_->timestep() >= 0.04;
+        if (ramping) {
+          widths.clear();
+          return false;
+        }
+        widths.push_back(width(d));
+        if (widths.size() > window) widths.pop_front();
+        const auto [lo, hi] = std::minmax_element(widths.begin(), widths.end());
+        return widths.size() == window && *hi - *lo < 5e-4;
       },
       timeout_s);
   if (!done) throw BackendError("sim gripper still moving after " + std::to_string(timeout_s) + " s of simulation time");

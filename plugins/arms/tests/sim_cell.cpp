@@ -38,9 +38,16 @@ void Cell::grip(double width, double force) {
   arm->wait_gripper(5);
 }
 
-double Cell::outcome(const std::string& object) {
+Eigen::Vector3d Cell::tcp_now() {
+  auto d = world->make_data();
+  world->state_at(std::llround(world->time() * 1e9), d.get());
+  const int site = mj_name2id(world->model(), mjOBJ_SITE, arm->config().tcp_site.c_str());
+  return {d->site_xpos[3 * site], d->site_xpos[3 * site + 1], d->site_xpos[3 * site + 2]};
+}
+
+double Cell::outcome(const std::string& object, const std::string& params) {
   testing::NodeRunner runner("grasp_outcome", {GRASPFLOW_PLUGIN_DIR});
-  runner.params("{object: " + object + "}");
+  runner.params("{object: " + object + (params.empty() ? "" : ", " + params) + "}");
   auto d = world->make_data();
   const int body = world->body_id("obj_" + object);
   const auto end = std::int64_t(world->time() * 10);
@@ -56,6 +63,31 @@ double Cell::outcome(const std::string& object) {
   const RunResult r = runner.run();
   EXPECT_TRUE(r.ok) << r.error;
   return r.report.metrics.at("grasp_success").mean;
+}
+
+double scripted_pick(Cell& c, const Pick& p, const Solver& solve, double* height) {
+  const double rest_z = c.object_pose(p.object).translation().z();
+  Eigen::Isometry3d pre = p.grasp, lift = p.grasp;
+  pre.translation().z() += 0.10;
+  lift.translation().z() += 0.15;
+  const JointVector q0 = c.arm->joint_state().q;
+  const IkResult a = solve(c.model, c.in_base(pre), q0);
+  EXPECT_TRUE(a.ok) << "pre-grasp: " << a.error;
+  const IkResult b = solve(c.model, c.in_base(p.grasp), a.q);
+  EXPECT_TRUE(b.ok) << "grasp: " << b.error;
+  const IkResult l = solve(c.model, c.in_base(lift), b.q);
+  EXPECT_TRUE(l.ok) << "lift: " << l.error;
+  if (!a.ok || !b.ok || !l.ok) return -1;
+  c.grip(p.open_width, p.force);
+  c.move(a.q, p.speed);
+  c.move(b.q, 0.2);
+  // The TCP really is where the DH model says (position servo + gravity compensation).
+  EXPECT_LT((c.tcp_now() - p.grasp.translation()).norm(), 0.003);
+  c.grip(0, p.force);
+  c.move(l.q, 0.2);
+  c.world->advance(1.5);
+  if (height) *height = c.object_pose(p.object).translation().z() - rest_z;
+  return c.outcome(p.object, p.outcome_params);
 }
 
 IkResult numeric_ik(const RobotModel& model, const Eigen::Isometry3d& tcp, const JointVector& seed) {

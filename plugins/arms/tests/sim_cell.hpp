@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,9 +36,36 @@ struct Cell {
   void move(const JointVector& q, double speed = 0.5);
   void grip(double width, double force);
   // grasp_success of the grasp_outcome node over the object's poses from t = 0 to now, every
-  // 0.1 s of simulation time (from the world's history).
-  double outcome(const std::string& object);
+  // 0.1 s of simulation time (from the world's history); `params` are more node parameters
+  // ("lift_height: 0.08").
+  double outcome(const std::string& object, const std::string& params = "");
+  // Where the TCP site is now (world frame), from the physics.
+  Eigen::Vector3d tcp_now();
 };
+
+using Solver = std::function<IkResult(const RobotModel&, const Eigen::Isometry3d&, const JointVector&)>;
+
+inline IkResult ur_ik(const RobotModel& m, const Eigen::Isometry3d& tcp, const JointVector& seed) {
+  return UrIkSolver(m).nearest(tcp, seed);
+}
+
+// One scripted pick: open, 10 cm above the grasp, descend, close, lift 15 cm, hold 1.5 s.
+struct Pick {
+  std::string object;
+  Eigen::Isometry3d grasp;  // TCP at the grasp, world frame
+  double open_width = 0.08, force = 40, speed = 0.3;
+  std::string outcome_params;  // more grasp_outcome parameters
+};
+
+// Runs the script with joint targets from `solve`; returns grasp_success (-1 when the IK failed).
+// `height` gets the object's lift at the end (m).
+double scripted_pick(Cell& c, const Pick& p, const Solver& solve, double* height = nullptr);
+
+// The same pick with the grasp moved by `offset` (world frame): a scripted miss.
+inline Pick beside(Pick p, const Eigen::Vector3d& offset) {
+  p.grasp.translation() += offset;
+  return p;
+}
 
 // Damped least squares on the TCP pose from `seed` (and restarts around it); joints clamped to
 // the limits. Returns ok = false when no solution within 1e-5 m / rad was found.

@@ -35,6 +35,14 @@
     <material name="floor" rgba="0.35 0.35 0.37 1"/>
     <material name="dark" rgba="0.15 0.15 0.17 1"/>
   </asset>
+  <!-- The parts weigh 15-25 g. MuJoCo scales contact stiffness with the bodies' mass, so with the
+       default soft contact (solref 0.02) a gripper's squeeze sinks millimetres into such a light
+       part and the jaws chatter on it; the stiff contact of the finger pads keeps a grasp still. -->
+  <default>
+    <default class="part">
+      <geom solref="0.004 1" solimp="0.95 0.99 0.001"/>
+    </default>
+  </default>
   <!-- the UR10e + OnRobot RG6 + wrist camera (plugins/arms/models, generated from the DH table) -->
   <include file="../../arms/models/ur10e_rg6_defs.xml"/>
   <custom>
@@ -86,42 +94,42 @@
     </body>
 
 
-    <body name="obj_screw_0" pos="0.532 -0.243 0.8175" euler="0 0 -47">
+    <body name="obj_screw_0" childclass="part" pos="0.539 -0.248 0.8175" euler="0 0 -47">
       <freejoint/>
       <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
       <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
     </body>
-    <body name="obj_screw_1" pos="0.627 -0.230 0.8175" euler="0 0 -156">
+    <body name="obj_screw_1" childclass="part" pos="0.622 -0.226 0.8175" euler="0 0 -156">
       <freejoint/>
       <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
       <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
     </body>
-    <body name="obj_screw_2" pos="0.473 -0.196 0.8175" euler="0 0 -87">
+    <body name="obj_screw_2" childclass="part" pos="0.465 -0.196 0.8175" euler="0 0 -87">
       <freejoint/>
       <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
       <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
     </body>
-    <body name="obj_screw_3" pos="0.531 -0.171 0.8175" euler="0 0 -11">
+    <body name="obj_screw_3" childclass="part" pos="0.530 -0.162 0.8175" euler="0 0 -11">
       <freejoint/>
       <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
       <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
     </body>
-    <body name="obj_screw_4" pos="0.687 -0.254 0.8175" euler="0 0 50">
+    <body name="obj_screw_4" childclass="part" pos="0.703 -0.247 0.8175" euler="0 0 50">
       <freejoint/>
       <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
       <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
     </body>
-    <body name="obj_screw_5" pos="0.509 -0.228 0.8175" euler="0 0 132">
+    <body name="obj_screw_5" childclass="part" pos="0.506 -0.238 0.8175" euler="0 0 132">
       <freejoint/>
       <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
       <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
     </body>
-    <body name="obj_lighter" pos="0.540 -0.200 0.8235" euler="0 0 8">
+    <body name="obj_lighter" childclass="part" pos="0.545 -0.194 0.8170" euler="0 0 8">
       <freejoint/>
       <geom type="box" size="0.04 0.0125 0.0065" material="lighter" mass="0.02"/>
       <geom type="box" pos="0.043 0 0" size="0.004 0.011 0.006" material="steel" mass="0.003"/>
     </body>
-    <body name="obj_marker" pos="0.670 -0.290 0.8205" euler="0 0 87">
+    <body name="obj_marker" childclass="part" pos="0.659 -0.301 0.8200" euler="0 0 87">
       <freejoint/>
       <geom type="cylinder" fromto="-0.06 0 0 0.045 0 0" size="0.009" material="pen_body" mass="0.012"/>
       <geom type="cylinder" fromto="0.045 0 0 0.07 0 0" size="0.0095" material="pen_cap" mass="0.003"/>
