@@ -104,7 +104,7 @@
       <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
       <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
     </body>
-    <body name="obj_screw_2" childclass="part" pos="0.465 -0.196 0.8175" euler="0 0 -87">
+    <body name="obj_screw_2" childclass="part" pos="0.496 -0.300 0.8175" euler="0 0 -87">
       <freejoint/>
       <geom type="capsule" fromto="-0.03 0 0 0.028 0 0" size="0.004" material="steel" mass="0.015"/>
       <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
