@@ -17,5 +17,5 @@ endif()
 
 # The sim backend and the scripted grasps of the four cells (physics only; grasp_outcome from the
 # sim plugin judges them).
-graspflow_add_test(arms_sim_test SOURCES sim_cell.cpp sim_grasp_test.cpp LIBS graspflow_arms_sim LABELS arms sim)
+graspflow_add_test(arms_sim_test SOURCES sim_cell.cpp sim_grasp_test.cpp sim_handover_test.cpp LIBS graspflow_arms_sim LABELS arms sim)
 add_dependencies(arms_sim_test graspflow_sim graspflow_arms)

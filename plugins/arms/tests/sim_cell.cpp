@@ -116,7 +116,12 @@ IkResult numeric_ik(const RobotModel& model, const Eigen::Isometry3d& tcp, const
         const Eigen::AngleAxisd dr(Ta.linear() * Tb.linear().transpose());
         J.block<3, 1>(3, j) = dr.angle() * dr.axis() / 2e-6;
       }
-      const double lambda = 1e-3;
+      // Far from the goal, steps towards a clamped error (5 cm, 0.2 rad) and a larger damping keep
+      // the linearisation valid (full steps from 0.35 m away overshoot the WAM into its limits);
+      // near it, full Gauss-Newton steps converge quadratically.
+      const double far = std::max(e.head<3>().norm() / 0.05, e.tail<3>().norm() / 0.2);
+      if (far > 1) e /= far;
+      const double lambda = far > 1 ? 0.05 : 1e-3;
       const Eigen::MatrixXd JJt = J * J.transpose() + lambda * lambda * Eigen::MatrixXd::Identity(6, 6);
       q += J.transpose() * JJt.ldlt().solve(e);
       q = q.cwiseMax(lo).cwiseMin(hi);

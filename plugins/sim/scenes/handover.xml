@@ -40,10 +40,13 @@
     <geom name="floor" type="plane" size="4 4 0.1" material="floor"/>
     <geom name="wall" type="box" pos="0.6 1.2 1.2" size="2 0.02 1.2" material="wall"/>
 
-    <!-- ARM ATTACH POINT: the WAM on its 0.5 m pedestal; DH frame 0 is the shoulder, 0.346 m above
-         the base plate (WAM Arm User's Guide), with the arm model included. -->
-    <geom name="pedestal" type="box" pos="0 0 0.25" size="0.15 0.15 0.25" material="dark"/>
-    <body name="wam_base" pos="0 0 0.846">
+    <!-- ARM ATTACH POINT: the WAM on a 0.8 m pedestal; DH frame 0 is the shoulder, 0.346 m above
+         the base plate (WAM Arm User's Guide), with the arm model included. The shoulder is 5-10 cm
+         above the hand's loop and 0.4-0.5 m from it: palm down over the box (seed 000's approach,
+         5-15 cm above it) the forearm then meets the hand within the wrist's +-92 deg pitch; with
+         the shoulder at the box's height that reach needs more than 100 deg. -->
+    <geom name="pedestal" type="box" pos="0.15 0 0.4" size="0.15 0.15 0.4" material="dark"/>
+    <body name="wam_base" pos="0.15 0 1.146">
       <include file="../../arms/models/wam_barretthand_body.xml"/>
     </body>
 
