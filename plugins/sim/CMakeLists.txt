@@ -22,6 +22,7 @@ install(TARGETS graspflow_sim_world LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # build tree CMake's build RPATH already points at build/lib.
 
 graspflow_add_plugin(sim SOURCES src/plugin.cpp src/sensor_node.cpp src/cameras.cpp src/tof.cpp src/grasp_outcome.cpp src/view_stats.cpp
+                     src/truth_to_grasp.cpp
                      LIBS graspflow_sim_world)
 set_target_properties(graspflow_sim PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
 

@@ -155,7 +155,10 @@ class Ur5RobotiqSink : public gf::Node {
                                       std::to_string((now - ts) / 1e9) + " s old (max_age " +
                                       std::to_string(p.get<double>("max_age")) + " s): ignored");
     } else if (max_grasps > 0 && grasps_ >= max_grasps) {
-      ctx.log(gf::LogLevel::Info, "already picked " + std::to_string(grasps_) + " time(s): target ignored");
+      // Once at Info: a source keeps sending targets after the pick, one line per frame is noise.
+      ctx.log(said_done_ ? gf::LogLevel::Debug : gf::LogLevel::Info,
+              "already picked " + std::to_string(grasps_) + " time(s): targets ignored");
+      said_done_ = true;
     } else if (targets.targets.empty()) {
       ctx.log(gf::LogLevel::Debug, "no targets");
     } else if (!targets.frame_id.empty() && !base.empty() && targets.frame_id != base) {
@@ -208,6 +211,7 @@ class Ur5RobotiqSink : public gf::Node {
   std::unique_ptr<arms::PickSequence> sequence_;
   gf::Timestamp stream_now_ = 0;
   int grasps_ = 0;
+  bool said_done_ = false;
 };
 
 }  // namespace

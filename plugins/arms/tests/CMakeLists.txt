@@ -19,3 +19,8 @@ endif()
 # sim plugin judges them).
 graspflow_add_test(arms_sim_test SOURCES sim_cell.cpp sim_grasp_test.cpp sim_handover_test.cpp LIBS graspflow_arms_sim LABELS arms sim)
 add_dependencies(arms_sim_test graspflow_sim graspflow_arms)
+
+# graphs/ur5_kinect_scripted_pick.yaml through the CLI (sim sensor -> truth_to_grasp -> the sink).
+graspflow_add_test(arms_pick_graph_test SOURCES pick_graph_test.cpp LIBS nlohmann_json::nlohmann_json LABELS arms sim)
+target_compile_definitions(arms_pick_graph_test PRIVATE GRASPFLOW_CLI="$<TARGET_FILE:graspflow>")
+add_dependencies(arms_pick_graph_test graspflow graspflow_sim graspflow_arms)

@@ -74,6 +74,18 @@ class GraspOutcome : public Node {
   bool decided_ = false;
 };
 
+// A top grasp at an object's true pose, from the ground truth (scripted picks, no perception).
+//   truth: {type: truth_to_grasp, params: {object: wood_cube}}
+class TruthToGrasp : public Node {
+ public:
+  static Contract describe();
+  void start(NodeContext& ctx) override;
+  void process(NodeContext& ctx) override;
+
+ private:
+  bool warned_ = false;
+};
+
 // Sink: per-frame metrics of a sim view (objects in view, visible fraction, valid depth/points).
 class ViewStats : public Node {
  public:

@@ -7,4 +7,5 @@ namespace sim = graspflow::sim;
 GRASPFLOW_PLUGIN("sim", "0.1.0", GRASPFLOW_NODE(sim::RgbdCamera, "sim_rgbd_camera"),
                  GRASPFLOW_NODE(sim::MonoCamera, "sim_mono_camera"), GRASPFLOW_NODE(sim::StereoCamera, "sim_stereo_camera"),
                  GRASPFLOW_NODE(sim::TofCamera, "sim_tof_camera"), GRASPFLOW_NODE(sim::GraspOutcome, "grasp_outcome"),
-                 GRASPFLOW_NODE(sim::ViewStats, "sim_view_stats"))
+                 GRASPFLOW_NODE(sim::ViewStats, "sim_view_stats"),
+                 GRASPFLOW_NODE(sim::TruthToGrasp, "truth_to_grasp"))
