@@ -54,6 +54,8 @@
     <numeric name="qpos:ur10e_wrist_3_joint" data="-2.236824094"/>
   </custom>
   <worldbody>
+    <!-- a view of the whole cell for pictures (docs/images); no graph uses it -->
+    <camera name="overview" pos="1.7 -1.4 1.8" xyaxes="0.74594 0.66602 -0.00000 -0.27477 0.30774 0.91093" fovy="50"/>
     <light name="ceiling" pos="0.5 -0.1 2.5" dir="0 0 -1" diffuse="0.55 0.55 0.55" specular="0.2 0.2 0.2" castshadow="false"/>
     <geom name="floor" type="plane" size="4 4 0.1" material="floor"/>
     <body name="work_table" pos="0.4 0 0">

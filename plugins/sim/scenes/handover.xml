@@ -36,6 +36,8 @@
     <numeric name="qpos:bh_f3_joint" data="-0.87"/>
   </custom>
   <worldbody>
+    <!-- a view of the whole cell for pictures (docs/images); no graph uses it -->
+    <camera name="overview" pos="2 -1.6 2" xyaxes="0.72954 0.68394 -0.00000 -0.25965 0.27696 0.92513" fovy="50"/>
     <light name="ceiling" pos="0.6 0 2.5" dir="0 0 -1" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1" castshadow="false"/>
     <geom name="floor" type="plane" size="4 4 0.1" material="floor"/>
     <geom name="wall" type="box" pos="0.6 1.2 1.2" size="2 0.02 1.2" material="wall"/>

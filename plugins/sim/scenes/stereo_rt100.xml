@@ -39,6 +39,8 @@
     <numeric name="qpos:rt100_elbow" data="2.0"/>
   </custom>
   <worldbody>
+    <!-- a view of the whole cell for pictures (docs/images); no graph uses it -->
+    <camera name="overview" pos="1.15 -0.95 1.4" xyaxes="0.72595 0.68774 -0.00000 -0.28664 0.30256 0.90901" fovy="50"/>
     <light name="ceiling" pos="0.3 0 2.2" dir="0 0 -1" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1" castshadow="false"/>
     <geom name="floor" type="plane" size="3 3 0.1" material="floor"/>
     <body name="table" pos="0.35 0 0">

@@ -46,6 +46,8 @@
   </custom>
 
   <worldbody>
+    <!-- a view of the whole cell for pictures (docs/images); no graph uses it -->
+    <camera name="overview" pos="1.7 -1.5 1.4" xyaxes="0.71899 0.69502 -0.00000 -0.30041 0.31077 0.90176" fovy="50"/>
     <light name="ceiling" pos="0.5 0 2.0" dir="0 0 -1" diffuse="0.45 0.45 0.45" specular="0.1 0.1 0.1" castshadow="false"/>
     <light name="side" pos="1.5 1.0 1.2" dir="-0.6 -0.5 -0.6" diffuse="0.2 0.2 0.2" specular="0 0 0" castshadow="false"/>
     <geom name="floor" type="plane" pos="0 0 -0.58" size="3 3 0.1" material="floor"/>
