@@ -39,6 +39,9 @@ void SensorNode::declare_common(Contract& c, int width, int height, double fps, 
   c.param<double>("pose_jitter", 0.0, "world randomisation: +- metres added to free objects' x and y").at_least(0);
   c.param<double>("yaw_jitter", 0.0, "world randomisation: +- degrees of free objects' rotation about z").range(0, 180);
   c.param<double>("light_jitter", 0.0, "world randomisation: lights' diffuse intensity scaled by 1 +- this").range(0, 1);
+  c.param<double>("texture_jitter", 0.0,
+                  "world randomisation: objects' material colours and texture scale multiplied by 1 +- this")
+      .range(0, 1);
   c.param<bool>("masks", true, "render a segmentation for the ground truth's masks, boxes and visibility; false: poses only (faster)");
   c.param<bool>("visibility", true, "compute each object's visible fraction (one more render per object in view)");
   c.param<std::string>("frame_id", "", "optical frame name of the outputs; empty: <node>_optical");
@@ -57,6 +60,7 @@ void SensorNode::start_sensor(NodeContext& ctx, int render_w, int render_h) {
   options.pose_jitter_m = p.get<double>("pose_jitter");
   options.yaw_jitter_deg = p.get<double>("yaw_jitter");
   options.light_jitter = p.get<double>("light_jitter");
+  options.texture_jitter = p.get<double>("texture_jitter");
   if (!options.randomised()) options.seed = 0;  // the seed then only drives sensor noise
   try {
     world_ = World::acquire(World::scope_of(ctx.graph_name(), ctx.run_id()), scene, options);

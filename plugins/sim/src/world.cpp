@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <random>
+#include <set>
 #include <sstream>
 
 namespace graspflow::sim {
@@ -66,7 +67,7 @@ void install_error_handler() {
 std::string WorldOptions::str() const {
   std::ostringstream s;
   s << "seed " << seed << ", pose_jitter " << pose_jitter_m << " m, yaw_jitter " << yaw_jitter_deg
-    << " deg, light_jitter " << light_jitter;
+    << " deg, light_jitter " << light_jitter << ", texture_jitter " << texture_jitter;
   return s.str();
 }
 
@@ -283,6 +284,24 @@ void World::randomise() {
   for (int l = 0; l < model_->nlight; ++l) {
     const double s = 1.0 + options_.light_jitter * unit(rng);
     for (int k = 0; k < 3; ++k) model_->light_diffuse[3 * l + k] = float(model_->light_diffuse[3 * l + k] * s);
+  }
+  if (options_.texture_jitter <= 0) return;
+  // Drawn after poses and lights, so that adding texture jitter leaves those draws unchanged.
+  auto jitter = [&](float v) { return float(std::clamp(v * (1.0 + options_.texture_jitter * unit(rng)), 0.0, 1.0)); };
+  std::set<int> done;  // a material shared by two objects is changed once
+  for (const auto& obj : objects_) {
+    for (int g = 0; g < model_->ngeom; ++g) {
+      if (model_->geom_bodyid[g] != obj.body) continue;
+      const int mat = model_->geom_matid[g];
+      if (mat < 0) {
+        for (int k = 0; k < 3; ++k) model_->geom_rgba[4 * g + k] = jitter(model_->geom_rgba[4 * g + k]);
+        continue;
+      }
+      if (!done.insert(mat).second) continue;
+      for (int k = 0; k < 3; ++k) model_->mat_rgba[4 * mat + k] = jitter(model_->mat_rgba[4 * mat + k]);
+      const double repeat = 1.0 + options_.texture_jitter * unit(rng);
+      for (int k = 0; k < 2; ++k) model_->mat_texrepeat[2 * mat + k] = float(model_->mat_texrepeat[2 * mat + k] * repeat);
+    }
   }
 }
 

@@ -35,11 +35,16 @@ struct GRASPFLOW_SIM_API WorldOptions {
   double pose_jitter_m = 0;     // uniform +-jitter added to x and y of every free object
   double yaw_jitter_deg = 0;    // uniform +-jitter of every free object's rotation about world z
   double light_jitter = 0;      // relative: each light's diffuse colour scaled by U(1-j, 1+j)
+  // Relative: each object's appearance — its materials' colour (per channel) and texture repeat
+  // (the pattern's scale), or its geom colour without a material — scaled by U(1-j, 1+j).
+  double texture_jitter = 0;
   bool operator==(const WorldOptions& o) const {
     return seed == o.seed && pose_jitter_m == o.pose_jitter_m && yaw_jitter_deg == o.yaw_jitter_deg &&
-           light_jitter == o.light_jitter;
+           light_jitter == o.light_jitter && texture_jitter == o.texture_jitter;
   }
-  bool randomised() const { return pose_jitter_m > 0 || yaw_jitter_deg > 0 || light_jitter > 0; }
+  bool randomised() const {
+    return pose_jitter_m > 0 || yaw_jitter_deg > 0 || light_jitter > 0 || texture_jitter > 0;
+  }
   std::string str() const;
 };
 

@@ -148,6 +148,31 @@ TEST(SimRgbdCamera, SameSeedSameFramesOtherSeedOtherFrames) {
   EXPECT_GT(cv::norm(a, c, cv::NORM_L1), 1000.0);
 }
 
+TEST(SimRgbdCamera, TextureJitterChangesTheObjectsNotTheScenery) {
+  auto render = [](int seed, double jitter) {
+    auto runner = plugin_node("sim_rgbd_camera");
+    runner.params("{scene: '" + scene("ur5_kinect.xml") + "', camera: kinect, count: 1, width: 160, height: 120," +
+                  " seed: " + std::to_string(seed) + ", texture_jitter: " + std::to_string(jitter) + "}");
+    EXPECT_TRUE(runner.run().ok);
+    cv::Mat objects = cv::Mat::zeros(120, 160, CV_8U);
+    for (const auto& o : runner.outputs("ground_truth")[0].get<gf::GroundTruth>().objects)
+      if (!o.mask.empty()) objects |= o.mask;
+    return std::make_pair(runner.outputs("rgb")[0].get<gf::Image>().mat.clone(), objects);
+  };
+  const auto [plain, mask] = render(3, 0.0);
+  const auto [a, mask_a] = render(3, 0.5);
+  const auto [b, mask_b] = render(3, 0.5);
+  const auto [c, mask_c] = render(4, 0.5);
+  ASSERT_GT(cv::countNonZero(mask), 100);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_L1), 0.0) << "same seed, same appearance";
+  cv::Mat scenery;
+  cv::bitwise_not(mask, scenery);
+  cv::erode(scenery, scenery, cv::Mat(), cv::Point(-1, -1), 2);  // away from anti-aliased edges
+  EXPECT_EQ(cv::norm(plain, a, cv::NORM_L1, scenery), 0.0) << "poses, lights and scenery untouched";
+  EXPECT_GT(cv::norm(plain, a, cv::NORM_L1, mask), 20.0 * cv::countNonZero(mask)) << "objects look different";
+  EXPECT_GT(cv::norm(a, c, cv::NORM_L1, mask), 5.0 * cv::countNonZero(mask)) << "another seed, another look";
+}
+
 TEST(SimRgbdCamera, BadParametersNameTheNodeAndParameter) {
   {
     auto runner = plugin_node("sim_rgbd_camera");

@@ -9,7 +9,7 @@
 // and classes.txt (one object id per line: the YOLO class index is the line number).
 //
 //   graspflow_sim_dataset --scene plugins/sim/scenes/ur5_kinect.xml --camera kinect --count 100
-//       --seed 1 --pose-jitter 0.05 --yaw-jitter 180 --light-jitter 0.3 --out /tmp/ur5_set
+//       --seed 1 --pose-jitter 0.05 --yaw-jitter 180 --light-jitter 0.3 --texture-jitter 0.2 --out /tmp/ur5_set
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   std::string scene, camera = "kinect", node_type = "sim_rgbd_camera", out_dir, plugin_dir, encoding = "mono8";
   int count = 10, width = 0, height = 0;
   std::int64_t seed = 0;
-  double pose_jitter = 0, yaw_jitter = 0, light_jitter = 0, noise = 0, rgb_noise = 0, settle = 0.0, min_visible = 0.2;
+  double pose_jitter = 0, yaw_jitter = 0, light_jitter = 0, texture_jitter = 0, noise = 0, rgb_noise = 0, settle = 0.0, min_visible = 0.2;
   app.add_option("--scene", scene, "MJCF scene file")->required()->check(CLI::ExistingFile);
   app.add_option("--camera", camera, "model camera name")->capture_default_str();
   app.add_option("--node", node_type, "camera node type: sim_rgbd_camera or sim_mono_camera")->capture_default_str();
@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
   app.add_option("--pose-jitter", pose_jitter, "+- metres added to free objects' x, y");
   app.add_option("--yaw-jitter", yaw_jitter, "+- degrees of rotation about z");
   app.add_option("--light-jitter", light_jitter, "relative light intensity jitter");
+  app.add_option("--texture-jitter", texture_jitter, "relative jitter of the objects' colours and texture scale");
   app.add_option("--noise", noise, "depth noise sigma, m (RGB-D) or image noise, grey levels (mono)");
   app.add_option("--rgb-noise", rgb_noise, "colour noise sigma, grey levels (RGB-D)");
   app.add_option("--settle", settle, "simulated seconds before the frame is taken (objects come to rest)");
@@ -78,7 +79,7 @@ int main(int argc, char** argv) {
     graspflow::testing::NodeRunner runner(node_type, dirs);
     std::string params = "{scene: '" + fs::absolute(scene).string() + "', camera: " + camera +
                          ", seed: " + std::to_string(seed + i) + ", pose_jitter: " + std::to_string(pose_jitter) +
-                         ", yaw_jitter: " + std::to_string(yaw_jitter) + ", light_jitter: " + std::to_string(light_jitter) +
+                         ", yaw_jitter: " + std::to_string(yaw_jitter) + ", light_jitter: " + std::to_string(light_jitter) + ", texture_jitter: " + std::to_string(texture_jitter) +
                          ", noise: " + std::to_string(noise) + ", fps: " + std::to_string(fps) +
                          ", count: " + std::to_string(settle > 0 ? 2 : 1);
     if (rgbd) params += ", rgb_noise: " + std::to_string(rgb_noise);
