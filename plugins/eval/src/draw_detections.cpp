@@ -41,9 +41,12 @@ class DrawDetections : public Node {
     c.param<std::string>("path", "detections.png",
                          "file to write, relative to the working directory; a printf %d in it takes the frame index");
     c.param<std::int64_t>("every", 0,
-                          "write every Nth frame; 0: only at stop, the last frame where something was found (else "
-                          "the last frame)")
+                          "write every Nth frame; 0: only at stop, one frame chosen by `keep`")
         .range(0, 1000000);
+    c.param<std::string>("keep", "first",
+                         "every = 0: the first frame where something was found (the scene before the arm moved) or "
+                         "the last; the last frame when nothing was found")
+        .one_of({"first", "last"});
     return c;
   }
 
@@ -60,6 +63,7 @@ class DrawDetections : public Node {
                                     path_ + "'");
     }
     every_ = ctx.params().get<std::int64_t>("every");
+    keep_last_ = ctx.params().get<std::string>("keep") == "last";
   }
 
   void process(NodeContext& ctx) override {
@@ -112,9 +116,10 @@ class DrawDetections : public Node {
     }
     if (gt) label(out, "o ground truth   + found", cv::Point(8, out.rows - 10));
     if (every_ > 0 && ctx.invocation() % every_ == 0) write(ctx, out, ctx.invocation());
-    if (found || last_found_.empty()) {
-      last_found_ = out;
-      last_index_ = ctx.invocation();
+    if ((found && (keep_last_ || !kept_found_)) || !kept_found_) {
+      kept_ = out;
+      kept_index_ = ctx.invocation();
+      kept_found_ = found;
     }
     Image a;
     a.mat = out;
@@ -125,7 +130,7 @@ class DrawDetections : public Node {
   }
 
   void stop(NodeContext& ctx) override {
-    if (every_ == 0 && !last_found_.empty()) write(ctx, last_found_, last_index_);
+    if (every_ == 0 && !kept_.empty()) write(ctx, kept_, kept_index_);
   }
 
  private:
@@ -146,8 +151,9 @@ class DrawDetections : public Node {
     else if (every_ == 0) ctx.log(LogLevel::Info, "wrote " + file);
   }
   std::string path_;
-  std::int64_t every_ = 0, last_index_ = 0;
-  cv::Mat last_found_;
+  std::int64_t every_ = 0, kept_index_ = 0;
+  bool keep_last_ = false, kept_found_ = false;
+  cv::Mat kept_;
 };
 
 }  // namespace

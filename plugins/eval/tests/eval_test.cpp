@@ -116,7 +116,7 @@ TEST(PoseErrorNode, RecordsSignedAndEuclideanErrorsAndDetection) {
   EXPECT_TRUE(lift);
 }
 
-TEST(DrawDetectionsNode, WritesTheLastFrameWithAFindAndRejectsBadPatterns) {
+TEST(DrawDetectionsNode, WritesTheFirstFrameWithAFindAndRejectsBadPatterns) {
   const auto dir = std::filesystem::temp_directory_path() / ("gf_draw_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string file = (dir / "out.png").string();
@@ -130,14 +130,19 @@ TEST(DrawDetectionsNode, WritesTheLastFrameWithAFindAndRejectsBadPatterns) {
   o.pixel = {80, 60};
   o.box = {60, 40, 40, 40};
   found.objects.push_back(o);
-  r.push("image", img, 1).push("objects", found, 1);
-  r.push("image", img, 2).push("objects", gf::ObjectPoses{}, 2);
+  // Frame 1: nothing; frame 2: the find; frame 3: a find elsewhere. `keep: first` writes frame 2.
+  r.push("image", img, 1).push("objects", gf::ObjectPoses{}, 1);
+  r.push("image", img, 2).push("objects", found, 2);
+  auto later = found;
+  later.objects[0].pixel = {20, 20};
+  r.push("image", img, 3).push("objects", later, 3);
   const auto res = r.run();
   ASSERT_TRUE(res.ok) << res.error;
   const cv::Mat written = cv::imread(file);
   ASSERT_FALSE(written.empty());
-  EXPECT_EQ(written.at<cv::Vec3b>(60, 80), cv::Vec3b(0, 0, 255));  // the centre marker of frame 1
-  ASSERT_EQ(r.outputs("image").size(), 2u);
+  EXPECT_EQ(written.at<cv::Vec3b>(60, 80), cv::Vec3b(0, 0, 255));  // the centre marker of frame 2
+  EXPECT_NE(written.at<cv::Vec3b>(20, 20), cv::Vec3b(0, 0, 255));   // not frame 3's
+  ASSERT_EQ(r.outputs("image").size(), 3u);
   std::filesystem::remove_all(dir);
 
   gf::testing::NodeRunner bad("draw_detections", {GRASPFLOW_PLUGIN_DIR});

@@ -10,6 +10,7 @@
 //   graspflow_render_views --scene plugins/sim/scenes/ur5_kinect.xml --camera kinect --object wood_cube
 //       --offset -0.2,0,0,0,0,0 --count 12 --yaw-jitter 180 --light-jitter 0.2 --out /tmp/views
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
   std::vector<double> offset{0, 0, 0, 0, 0, 0};
   int count = 12;
   std::int64_t seed = 0;
-  double yaw_jitter = 0, light_jitter = 0, rgb_noise = 0;
+  double yaw_jitter = 0, light_jitter = 0, rgb_noise = 0, turn_step = 0;
   app.add_option("--scene", scene, "MJCF scene file")->required()->check(CLI::ExistingFile);
   app.add_option("--camera", camera, "model camera of the sim_rgbd_camera")->capture_default_str();
   app.add_option("--object", object, "ground-truth id of the object (body obj_<id>)")->required();
@@ -36,6 +37,10 @@ int main(int argc, char** argv) {
   app.add_option("--count", count, "views to render")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "view i uses seed + i")->capture_default_str();
   app.add_option("--yaw-jitter", yaw_jitter, "+- degrees of object rotation about z")->capture_default_str();
+  app.add_option("--turn-step", turn_step,
+                 "view i is also turned i x this many degrees about the optical axis (offset yaw): even coverage of "
+                 "in-plane angles, which SIFT at a few dozen pixels is not invariant to")
+      ->capture_default_str();
   app.add_option("--light-jitter", light_jitter, "relative light intensity jitter")->capture_default_str();
   app.add_option("--rgb-noise", rgb_noise, "colour noise, grey levels")->capture_default_str();
   app.add_option("--plugin-path", plugin_dir, "directory of libgraspflow_sim.so (default: the search path)");
@@ -44,11 +49,11 @@ int main(int argc, char** argv) {
 
   try {
     fs::create_directories(out_dir);
-    char off[200];
-    std::snprintf(off, sizeof off, "[%.9g, %.9g, %.9g, %.9g, %.9g, %.9g]", offset[0], offset[1], offset[2], offset[3],
-                  offset[4], offset[5]);
     Eigen::Vector3d size = Eigen::Vector3d::Zero();
     for (int i = 0; i < count; ++i) {
+      char off[200];
+      std::snprintf(off, sizeof off, "[%.9g, %.9g, %.9g, %.9g, %.9g, %.9g]", offset[0], offset[1], offset[2], offset[3],
+                    offset[4], std::remainder(offset[5] + i * turn_step, 360.0));
       std::vector<std::string> dirs;
       if (!plugin_dir.empty()) dirs.push_back(plugin_dir);
       graspflow::testing::NodeRunner runner("sim_rgbd_camera", dirs);
@@ -68,6 +73,7 @@ int main(int argc, char** argv) {
       if (o->mask.empty() || cv::countNonZero(o->mask) == 0)
         throw std::runtime_error("view " + std::to_string(i) + ": '" + object + "' is not visible");
       size = o->size;
+      const cv::Mat& mask = o->mask;
       char stem[32];
       std::snprintf(stem, sizeof stem, "%03d", i);
       const fs::path base = fs::path(out_dir) / stem;
@@ -78,7 +84,7 @@ int main(int argc, char** argv) {
           const float d = depth.at<float>(y, x);
           mm.at<std::uint16_t>(y, x) = std::isfinite(d) ? cv::saturate_cast<std::uint16_t>(d * 1000.0f) : 0;
         }
-      if (!cv::imwrite(base.string() + ".png", image.mat) || !cv::imwrite(base.string() + "_mask.png", o->mask) ||
+      if (!cv::imwrite(base.string() + ".png", image.mat) || !cv::imwrite(base.string() + "_mask.png", mask) ||
           !cv::imwrite(base.string() + "_depth.png", mm))
         throw std::runtime_error("cannot write into '" + out_dir + "'");
     }

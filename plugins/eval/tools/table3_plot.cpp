@@ -36,6 +36,7 @@ Summary summarise(const Series& s) {
   m.placements = int(s.runs.size());
   const auto e = errors(s);
   m.found = int(e.size());
+  for (const auto& r : s.runs) m.frames_found += r.detected / double(s.runs.size());
   if (e.empty()) return m;
   for (double v : e) m.mean += v;
   m.mean /= double(e.size());
@@ -48,8 +49,8 @@ Summary summarise(const Series& s) {
 std::string markdown(const std::vector<Series>& series, const std::string& setup) {
   std::ostringstream o;
   o << "Position error of the wood cube's centre (mm, Euclidean, in base_link), " << setup << "\n\n";
-  o << "| method | condition | paper (Table 3) | ours at the paper's position | mean | median | 90% | max | found |\n";
-  o << "|---|---|---|---|---|---|---|---|---|\n";
+  o << "| method | condition | paper (Table 3) | ours at the paper's position | mean | median | 90% | max | placements found | frames found |\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : series) {
     const Summary m = summarise(s);
     std::string at_paper = "-";
@@ -61,7 +62,7 @@ std::string markdown(const std::vector<Series>& series, const std::string& setup
     o << "| " << s.method << " | " << s.condition << " | " << (s.paper_mm > 0 ? f2(s.paper_mm) : std::string("-"))
       << " | " << at_paper << " | " << (m.found ? f2(m.mean) : "-") << " | " << (m.found ? f2(m.median) : "-") << " | "
       << (m.found ? f2(m.p90) : "-") << " | " << (m.found ? f2(m.max) : "-") << " | " << m.found << "/"
-      << m.placements << " |\n";
+      << m.placements << " | " << f2(100 * m.frames_found, "%.0f") << "% |\n";
   }
   return o.str();
 }

@@ -23,7 +23,8 @@ struct Series {
 
 struct Summary {
   int placements = 0, found = 0;
-  double mean = 0, median = 0, p90 = 0, max = 0;
+  double mean = 0, median = 0, p90 = 0, max = 0;  // over the placements where it was found
+  double frames_found = 0;                          // fraction of all frames with the cube found
 };
 Summary summarise(const Series& s);
 
