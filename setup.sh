@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # graspflow setup: installs the Debian packages it needs (when missing), builds, and runs.
 #
-#   ./setup.sh run        build (Release) and run the main job: graphs/demo.yaml with statistics
+#   ./setup.sh run        build (Release) and run the main job: the UR5 + Kinect cell in simulation
+#                         (graphs/ur5_kinect_sift.yaml), printing what it found, the error against
+#                         ground truth and whether the cube was lifted; writes BUILD_DIR/ur5_kinect_sift.png
 #   ./setup.sh test       build (Release) and run every test
+#   ./setup.sh demo       build and run graphs/demo.yaml (synthetic frames, no simulator)
 #   ./setup.sh sanitize   ASan+UBSan build running every test; TSan build running the scheduler tests
 #   ./setup.sh deps       only install the packages
 #
@@ -52,6 +55,14 @@ case "${1:-run}" in
     install_deps
     build "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
     shift || true
+    "$BUILD_DIR/bin/graspflow" run graphs/ur5_kinect_sift.yaml --stats \
+      --set "draw.path=$BUILD_DIR/ur5_kinect_sift.png" "$@"
+    echo "annotated image: $BUILD_DIR/ur5_kinect_sift.png"
+    ;;
+  demo)
+    install_deps
+    build "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+    shift || true
     exec "$BUILD_DIR/bin/graspflow" run graphs/demo.yaml --stats "$@"
     ;;
   test)
@@ -72,7 +83,7 @@ case "${1:-run}" in
       ctest --test-dir build-tsan -j "$JOBS" --output-on-failure -L scheduler
     ;;
   *)
-    echo "usage: $0 run|test|sanitize|deps" >&2
+    echo "usage: $0 run|test|sanitize|demo|deps" >&2
     exit 2
     ;;
 esac
