@@ -6,6 +6,7 @@
 //   edges:
 //     - locate.objects -> error.objects
 //     - kinect.ground_truth -> error.ground_truth
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -66,8 +67,7 @@ class PoseError : public Node {
         ctx.record(prefix_ + "position_error_x_mm", d.x());
         ctx.record(prefix_ + "position_error_y_mm", d.y());
         ctx.record(prefix_ + "position_error_z_mm", d.z());
-        sum_mm_ += d.norm();
-        max_mm_ = std::max(max_mm_, d.norm());
+        errors_mm_.push_back(d.norm());
         ++found_;
         if (found_ == 1) {
           char b[160];
@@ -88,7 +88,13 @@ class PoseError : public Node {
                   static_cast<long long>(found_), static_cast<long long>(frames_));
     std::string msg = b;
     if (found_) {
-      std::snprintf(b, sizeof b, ", position error mean %.2f mm, max %.2f mm", sum_mm_ / double(found_), max_mm_);
+      // The median too: frames in which the arm's gripper covers the cube give a few large errors.
+      std::vector<double> e = errors_mm_;
+      std::sort(e.begin(), e.end());
+      double sum = 0;
+      for (double v : e) sum += v;
+      std::snprintf(b, sizeof b, ", position error median %.2f mm, mean %.2f mm, max %.2f mm", e[e.size() / 2],
+                    sum / double(e.size()), e.back());
       msg += b;
     }
     ctx.log(LogLevel::Info, msg);
@@ -123,7 +129,8 @@ class PoseError : public Node {
     Eigen::Vector3d first_seen = Eigen::Vector3d::Zero();
   };
   std::string object_, prefix_;
-  double lift_height_ = 0.05, rest_tolerance_ = 0.01, sum_mm_ = 0, max_mm_ = 0;
+  double lift_height_ = 0.05, rest_tolerance_ = 0.01;
+  std::vector<double> errors_mm_;
   std::int64_t frames_ = 0, found_ = 0;
   std::map<std::string, Height> heights_;
 };

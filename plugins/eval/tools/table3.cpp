@@ -25,6 +25,7 @@ namespace {
 struct Options {
   std::string graphs, hard_scene, out = "table3";
   int placements = 50, frames = 3, grasps = 0, threads = 0;
+  bool grasp_images = false;
   std::int64_t seed = 1;
   double pose_jitter = 0.05, yaw_jitter = 180, light_jitter = 0.2;
 };
@@ -89,6 +90,7 @@ int main(int argc, char** argv) {
   app.add_option("--light-jitter", o.light_jitter, "relative light intensity jitter")->capture_default_str();
   app.add_option("--grasps", o.grasps, "also run each full graph (simulated UR5) this many times: grasp success")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_flag("--grasp-images", o.grasp_images, "keep the annotated image of each grasp run (grasp_METHOD_N.png)");
   app.add_option("--threads", o.threads, "worker threads per run (0: all cores)")->capture_default_str();
   app.add_option("--plugin-path", plugin_paths, "plugin directories (before the default search path)");
   app.add_option("-o,--out", o.out, "output directory: table3.md, table3.csv, table3.png")->capture_default_str();
@@ -161,9 +163,12 @@ int main(int argc, char** argv) {
         for (int i = 1; i <= o.grasps; ++i) {
           progress(i - 1, o.grasps, "grasp / " + m);
           auto ov = jitter(o, i, o.seed + i - 1);
-          ov.push_back("draw.path=" + (fs::path(o.out) / ("grasp_" + m + "_%03d.png")).string());
-          ov.push_back("draw.every=1000000");  // the first frame only: where the cube was found
+          // The annotated first find of each pick, kept only when asked for (40 pictures add up).
+          const fs::path pic = o.grasp_images ? fs::path(o.out) / ("grasp_" + m + "_" + std::to_string(i) + ".png")
+                                              : fs::temp_directory_path() / ("graspflow_table3_" + m + ".png");
+          ov.push_back("draw.path=" + pic.string());
           const auto r = run(reg, file, "", ov, o);
+          if (!o.grasp_images) fs::remove(pic);
           if (!r.ok) throw std::runtime_error("grasp " + m + ", run " + std::to_string(i) + ": " + r.error);
           ++g.runs;
           g.success += metric(r.report, "grasp_success", 0) > 0.5;
