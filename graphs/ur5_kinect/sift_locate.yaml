@@ -3,11 +3,13 @@
 # cube's model, then pixel -> base_link with the Kinect's depth.
 #
 # The 5 cm cube is about 38 px wide at 0.78 m, so SIFT keeps weaker extrema than its defaults
-# (contrast 0.01, 5 layers per octave) to find ~20 features on it; training
-# (tools/train_wood_cube.sh) used the same parameters, so both compute identical features.
+# (contrast 0.01, 5 layers per octave) to find ~20 features on it, and lets more elongated ones
+# through (edge threshold 20: wood grain is line-like; it doubled the frames with a find);
+# training (tools/train_wood_cube.sh) used the same parameters, so both compute identical features.
 description: ur5_kinect - SIFT recognition of the wood cube, located in base_link
 nodes:
-  sift:   {type: sift_features, params: {octave_layers: 5, contrast_threshold: 0.01, sigma: 1.6, roi_border: 50}}
+  sift:   {type: sift_features, params: {octave_layers: 5, contrast_threshold: 0.01, edge_threshold: 20, sigma: 1.6,
+                                       roi_border: 50}}
   find:   {type: view_cluster_recognizer, params: {model: ../models/wood_cube.yml.gz, min_inliers: 8}}
   locate: {type: pixel_to_world, params: {target_frame: base_link, window: 5}}
   error:  {type: pose_error, params: {object: wood_cube}}

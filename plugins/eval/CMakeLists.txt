@@ -24,7 +24,7 @@ endif()
 # Training views (image, mask, depth) of one sim object for `graspflow train-views`
 # (tools/train_wood_cube.sh).
 add_executable(graspflow_render_views tools/render_views.cpp)
-target_link_libraries(graspflow_render_views PRIVATE graspflow_core CLI11::CLI11 opencv_imgcodecs)
+target_link_libraries(graspflow_render_views PRIVATE graspflow_core CLI11::CLI11 opencv_imgproc opencv_imgcodecs)
 graspflow_warnings(graspflow_render_views)
 
 # `graspflow table3 ...` runs this executable (found next to the graspflow CLI in bin/). Its

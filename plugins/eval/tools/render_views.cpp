@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "graspflow/testing.hpp"
 #include "graspflow/types/ground_truth.hpp"
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   int count = 12;
   std::int64_t seed = 0;
   double yaw_jitter = 0, light_jitter = 0, rgb_noise = 0, turn_step = 0;
+  int erode = 0;
   app.add_option("--scene", scene, "MJCF scene file")->required()->check(CLI::ExistingFile);
   app.add_option("--camera", camera, "model camera of the sim_rgbd_camera")->capture_default_str();
   app.add_option("--object", object, "ground-truth id of the object (body obj_<id>)")->required();
@@ -41,6 +43,10 @@ int main(int argc, char** argv) {
                  "view i is also turned i x this many degrees about the optical axis (offset yaw): even coverage of "
                  "in-plane angles, which SIFT at a few dozen pixels is not invariant to")
       ->capture_default_str();
+  app.add_option("--erode", erode,
+                 "shrink the mask by this many pixels: keypoints on the silhouette describe a box's corner against "
+                 "the table, which every cube of that size shares")
+      ->capture_default_str()->check(CLI::Range(0, 50));
   app.add_option("--light-jitter", light_jitter, "relative light intensity jitter")->capture_default_str();
   app.add_option("--rgb-noise", rgb_noise, "colour noise, grey levels")->capture_default_str();
   app.add_option("--plugin-path", plugin_dir, "directory of libgraspflow_sim.so (default: the search path)");
@@ -73,7 +79,8 @@ int main(int argc, char** argv) {
       if (o->mask.empty() || cv::countNonZero(o->mask) == 0)
         throw std::runtime_error("view " + std::to_string(i) + ": '" + object + "' is not visible");
       size = o->size;
-      const cv::Mat& mask = o->mask;
+      cv::Mat mask = o->mask;
+      if (erode > 0) cv::erode(o->mask, mask, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * erode + 1, 2 * erode + 1)));
       char stem[32];
       std::snprintf(stem, sizeof stem, "%03d", i);
       const fs::path base = fs::path(out_dir) / stem;
