@@ -12,7 +12,7 @@ namespace {
 // ur5_kinect: the wood cube (5 cm) at (0.4, 0.2), top grasp with the 2F-85.
 Pick ur5_cube(Cell& c) {
   const Eigen::Vector3d at = c.object_pose("wood_cube").translation();
-  return {"wood_cube", tool_pose(at, -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()), 0.075, 50};
+  return {"wood_cube", tool_pose(at, -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()), 0.075, 50, 0.3, ""};
 }
 
 TEST(SimGrasp, Ur5KinectLiftsTheWoodCube) {
@@ -36,7 +36,7 @@ TEST(SimGrasp, Ur5KinectMissBesideTheCube) {
 // stereo_rt100: the 63 mm cube, top grasp with the two-finger gripper (jaws along world y).
 Pick rt100_cube(Cell& c) {
   const Eigen::Vector3d at = c.object_pose("cube").translation();
-  return {"cube", tool_pose(at, -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()), 0.09, 40, 0.5};
+  return {"cube", tool_pose(at, -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()), 0.09, 40, 0.5, ""};
 }
 
 Solver numeric() { return numeric_ik; }
@@ -66,7 +66,7 @@ Pick ur10e_marker(Cell& c) {
   const Eigen::Vector3d axis = pen.linear().col(0);
   const Eigen::Vector3d at = pen.translation() - 0.02 * axis - Eigen::Vector3d(0, 0, 0.002);
   // Tool x along the pen: the RG6 jaws close along tool y, across it.
-  return {"marker", tool_pose(at, -Eigen::Vector3d::UnitZ(), axis), 0.06, 25};
+  return {"marker", tool_pose(at, -Eigen::Vector3d::UnitZ(), axis), 0.06, 25, 0.3, ""};
 }
 
 TEST(SimGrasp, Ur10eLiftsTheMarkerPen) {
