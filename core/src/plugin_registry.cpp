@@ -38,6 +38,11 @@ bool PluginRegistry::load_library(const std::string& path, std::vector<std::stri
     errors.push_back(path + ": cannot load plugin: " + (why ? std::string(why) : ec.message()));
     return false;
   }
+#ifdef GRASPFLOW_KEEP_PLUGINS_LOADED
+  // Sanitizer builds: never unload a plugin, so that LeakSanitizer's exit-time scan sees every
+  // library that allocated (and symbolises its stacks); unloading under it crashed its tracer.
+  ::dlopen(path.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+#endif
   if (!lib->has("graspflow_abi") || !lib->has("graspflow_plugin")) {
     errors.push_back(path + ": not a graspflow plugin (no GRASPFLOW_PLUGIN descriptor)");
     return false;
