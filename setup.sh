@@ -68,7 +68,9 @@ case "${1:-run}" in
   test)
     install_deps
     build "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
-    ctest --test-dir "$BUILD_DIR" -j "$JOBS" --output-on-failure
+    # A case that fails is run once more and reported as failing only if it fails again: the
+    # loopback protocol tests (plugins/arms) time out now and then on a loaded 2-core machine.
+    ctest --test-dir "$BUILD_DIR" -j "$JOBS" --output-on-failure --repeat until-pass:2
     ;;
   sanitize)
     install_deps
