@@ -10,7 +10,7 @@ set_target_properties(graspflow_calibration_lib PROPERTIES POSITION_INDEPENDENT_
 graspflow_warnings(graspflow_calibration_lib)
 
 # `graspflow calibrate ...` runs this executable (found next to the graspflow CLI in bin/).
-add_executable(graspflow-calibrate tools/calibrate.cpp)
+add_executable(graspflow-calibrate tools/calibrate.cpp tools/intrinsics_verb.cpp)
 target_link_libraries(graspflow-calibrate PRIVATE graspflow_calibration_lib graspflow_sdk CLI11::CLI11 opencv_imgproc opencv_imgcodecs)
 graspflow_warnings(graspflow-calibrate)
 
