@@ -195,6 +195,10 @@ class Scheduler {
   }
 
   void poll_interrupt() {
+    // A node's end_run(): the sources finish as if exhausted (the one running now on a later poll).
+    if (end_requested_.load())
+      for (NodeRt& n : nodes_)
+        if (n.source && !n.finished && !n.running) finish(n);
     if (!opt_.interrupt) return;
     const int v = opt_.interrupt->load();
     if (v >= 1) {
@@ -329,6 +333,7 @@ class Scheduler {
   void execute(Task& task) {
     NodeRt& n = *task.node;
     TaskContext ctx(g_, n, &task, stopping_, resources_, &opt_.on_log, &limiter_);
+    ctx.set_end_run(&end_requested_);
     if (task.skip) return;
     const auto t0 = Clock::now();
     try {
@@ -452,6 +457,7 @@ class Scheduler {
   }
 
   std::atomic<bool> stopping_{false};
+  std::atomic<bool> end_requested_{false};  // NodeContext::end_run()
   ResourceTable resources_;
   LogLimiter limiter_;
   const GraphModel& g_;

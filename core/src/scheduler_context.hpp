@@ -195,6 +195,10 @@ class TaskContext final : public NodeContext {
   }
   bool closed() const { return closed_; }
   bool stop_requested() const override { return stopping_.load(std::memory_order_relaxed); }
+  void end_run() override {
+    if (end_run_) end_run_->store(true);
+  }
+  void set_end_run(std::atomic<bool>* flag) { end_run_ = flag; }
 
   void record(std::string_view metric, double value) override {
     if (task_) task_->metrics.emplace_back(std::string(metric), value);
@@ -236,6 +240,7 @@ class TaskContext final : public NodeContext {
   NodeRt& n_;
   Task* task_;
   const std::atomic<bool>& stopping_;
+  std::atomic<bool>* end_run_ = nullptr;  // set for process(): the scheduler's end-of-run request
   const ResourceTable& resources_;
   const LogSink* log_sink_;
   LogLimiter* limiter_;

@@ -80,6 +80,10 @@ class NodeContext : public ResourceAccess {
   // True once the run is being stopped (SIGINT, frame limit, error elsewhere): long-running
   // nodes should return early.
   virtual bool stop_requested() const = 0;
+  // From process(): ends the run the way sources running out do — no source produces another
+  // frame, what is queued drains, every node stops normally (the run is not "interrupted"). For a
+  // node that has what it came for, e.g. a calibration with all its views.
+  virtual void end_run() = 0;
 
   // A named metric, aggregated over the run (count/mean/min/max) in the run report. Also allowed
   // in stop(), e.g. for an outcome decided when the run ends.

@@ -312,6 +312,23 @@ edges: [src.value -> rec.in]
   EXPECT_EQ(metric(r, "value").count, 25);
 }
 
+TEST(Scheduler, ANodeCanEndTheRunLikeExhaustedSources) {
+  const auto r = run(R"(
+graph: ends_itself
+nodes:
+  src: {type: counter, params: {count: -1, period_ms: 1}}
+  rec: {type: record, params: {end_after: 10}}
+edges: [src.value -> rec.in]
+)",
+                     2);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_FALSE(r.interrupted);
+  // The frames in flight when the sink asked still arrive; then the endless source is finished.
+  EXPECT_GE(r.report.frames, 10);
+  EXPECT_LE(r.report.frames, 10 + 8);
+  EXPECT_EQ(metric(r, "value").count, r.report.frames) << "every frame produced was drained to the sink";
+}
+
 TEST(Scheduler, InterruptDrainsAndStopsCleanly) {
   const std::string stop_file = ::testing::TempDir() + "interrupt.txt";
   std::remove(stop_file.c_str());
