@@ -1,5 +1,7 @@
 #include "arm_backend.hpp"
 
+#include <chrono>
+
 namespace graspflow::arms {
 
 bool FaultLatch::faulted() const {
@@ -28,6 +30,10 @@ void ArmBackend::execute(const JointTrajectory& traj) {
     if (traj.q.size() < 2) return;       // already there: nothing to send
     send_trajectory(traj);
   });
+}
+
+std::int64_t ArmBackend::system_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 void ArmBackend::move_to(const JointVector& q, double speed_scale, double period) {

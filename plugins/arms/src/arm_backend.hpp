@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,12 @@ class ArmBackend {
   // True for a real arm: it moves in wall-clock time, so targets are aged by the system clock
   // (arm_pick_sink's clock: auto).
   virtual bool real_time() const { return false; }
+  // The arm's clock in the time base of the graph's stream, ns: the system clock for a real arm
+  // (cameras stamp frames at acquisition by it), the simulation time for a simulated one;
+  // nullopt for an arm without time (the ideal arm). A node that must see a picture taken after
+  // a motion ended compares frame timestamps with it.
+  virtual std::optional<std::int64_t> now_ns() { return real_time() ? std::optional<std::int64_t>(system_now_ns()) : std::nullopt; }
+  static std::int64_t system_now_ns();
   const MotionGuard& guard() const { return guard_; }
   const RobotModel& model() const { return guard_.model(); }
   // Inverse kinematics of model() (closed form for the UR family, numeric otherwise).

@@ -11,8 +11,6 @@
 //     arm: {type: arm_pick_sink, params: {arm: ur5, gripper: gripper, strategy: pick}}
 //   edges:
 //     - {from: locate.targets, to: arm.target, queue: 1, policy: latest}
-#include <chrono>
-
 #include "graspflow/plugin.hpp"
 #include "graspflow/types/grasp_targets.hpp"
 #include "pick_strategy.hpp"
@@ -57,7 +55,7 @@ class ArmPickSink : public gf::Node {
     const gf::Timestamp ts = ctx.timestamp();
     const std::string clock = p.get<std::string>("clock");
     const bool system_clock = clock == "system" || (clock == "auto" && arm_->real_time());
-    const gf::Timestamp now = system_clock ? system_now() : std::max(stream_now_, ts);
+    const gf::Timestamp now = system_clock ? arms::ArmBackend::system_now_ns() : std::max(stream_now_, ts);
     stream_now_ = std::max(stream_now_, ts);
     const auto& targets = ctx.in<gf::GraspTargets>("target");
     const std::string base = p.get<std::string>("base_frame");
@@ -107,9 +105,6 @@ class ArmPickSink : public gf::Node {
   }
 
  private:
-  static gf::Timestamp system_now() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-  }
   void reject(gf::NodeContext& ctx, const std::string& why) {
     ctx.record("arm_rejected", 1);
     ctx.log(gf::LogLevel::Warn, why);

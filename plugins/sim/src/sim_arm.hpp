@@ -19,6 +19,7 @@
 // Contacts between finger geoms and scene objects (bodies obj_<id>) are reported as `touching`.
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <string>
@@ -72,6 +73,7 @@ class SimArm : public arms::ArmBackend {
   ~SimArm() override;
 
   std::string name() const override { return "sim"; }
+  std::optional<std::int64_t> now_ns() override { return static_cast<std::int64_t>(std::llround(world_->time() * 1e9)); }
   JointState joint_state() override;
   void stop() noexcept override;
 
