@@ -15,7 +15,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")"
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git python3
-  libopencv-dev libeigen3-dev libyaml-cpp-dev libboost-dev libboost-filesystem-dev
+  libopencv-dev libopencv-contrib-dev libeigen3-dev libyaml-cpp-dev libboost-dev libboost-filesystem-dev
   nlohmann-json3-dev libspdlog-dev libcli11-dev libgtest-dev libbenchmark-dev
   libpcl-dev libmujoco-dev libosmesa6-dev liborocos-kdl-dev
   graphviz clang libclang-rt-14-dev

@@ -11,3 +11,7 @@ edges:
   - tof.ground_truth -> tof_view.ground_truth
   - tof.cloud -> tof_view.cloud
   - lab.ground_truth -> lab_view.ground_truth
+frames:
+  # The ToF in the lab camera's optical frame: `graspflow calibrate stereo` on 30 simulated board
+  # pairs (tools/calibrate_sim_cells.sh), the OpenCV stereo calibration [ToF-handover] uses.
+  - {parent: lab_optical, child: tof_optical, file: calibration/handover_tof_lab.yaml, key: left_T_right}

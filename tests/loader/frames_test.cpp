@@ -93,6 +93,29 @@ TEST(Frames, CalibrationFileMustHoldARigidTransform) {
   EXPECT_EQ(g.diagnostics[1].message, "frame file 'scaled.yml' has no 4x4 matrix 'H'");
 }
 
+// Each bad calibration file is reported at its `file:` value, so an editor jumps to the entry.
+TEST(Frames, BadCalibrationFilesAreErrorsAtTheirEntry) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "graspflow_frames_at";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "scaled.yml") << "%YAML:1.0\n---\nT: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: d\n"
+                                        "   data: [ 2., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1. ]\n";
+  std::ofstream(dir / "broken.yml") << "%YAML:1.0\n---\nT: !!opencv-matrix\n   rows: 4\n   cols: [4\n";
+  const auto g = load_text(
+      "nodes: {src: {type: counter}, sink: {type: record}}\nedges: [src.value -> sink.in]\nframes:\n"
+      "  - {parent: tool0, child: camera, file: missing.yml}\n"
+      "  - {parent: a, child: b, file: scaled.yml, key: H}\n"
+      "  - {parent: c, child: d, file: scaled.yml}\n"
+      "  - {parent: e, child: f, file: broken.yml}\n",
+      {}, dir.string());
+  ASSERT_EQ(g.diagnostics.size(), 4u) << all_diagnostics(g);
+  EXPECT_EQ(g.diagnostics[0].str(), "test.yaml:4:42: error: frame file 'missing.yml' not found (looked for " +
+                                        (dir / "missing.yml").string() + ")");
+  EXPECT_EQ(g.diagnostics[1].str(), "test.yaml:5:33: error: frame file 'scaled.yml' has no 4x4 matrix 'H'");
+  EXPECT_EQ(g.diagnostics[2].str(), "test.yaml:6:33: error: frame file 'scaled.yml': 'T' is not a rigid transform");
+  EXPECT_EQ(g.diagnostics[3].str().rfind("test.yaml:7:33: error: frame file 'broken.yml' cannot be read: ", 0), 0u)
+      << g.diagnostics[3].str();
+}
+
 TEST(Frames, ErrorsInSeveralEntriesAreAllReported) {
   const auto g = load_text(
       "nodes: {src: {type: counter}, sink: {type: record}}\nedges: [src.value -> sink.in]\nframes:\n"

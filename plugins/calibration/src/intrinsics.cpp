@@ -23,6 +23,10 @@ double view_rms(const std::vector<cv::Point3f>& object, const std::vector<cv::Po
   return std::sqrt(sum / static_cast<double>(corners.size()));
 }
 
+std::vector<cv::Point3f> view_object_points(const View& v, const Board& board) {
+  return v.object.empty() ? board.object_points() : v.object;
+}
+
 namespace {
 
 void check_count(int n, int min_views, const std::string& what) {
@@ -33,11 +37,10 @@ void check_count(int n, int min_views, const std::string& what) {
 
 // Calibrates with the views not rejected; fills K, dist, rms, poses and every used view's RMS.
 void solve(const std::vector<View>& views, const Board& board, const IntrinsicsOptions& o, Intrinsics& r) {
-  const std::vector<cv::Point3f> object = board.object_points();
   std::vector<std::vector<cv::Point3f>> obj;
   std::vector<std::vector<cv::Point2f>> img;
   for (std::size_t i = 0; i < views.size(); ++i)
-    if (!r.views[i].rejected) obj.push_back(object), img.push_back(views[i].corners);
+    if (!r.views[i].rejected) obj.push_back(view_object_points(views[i], board)), img.push_back(views[i].corners);
   const int flags = o.rational ? cv::CALIB_RATIONAL_MODEL : 0;
   r.K = cv::Mat();
   r.dist = cv::Mat();
@@ -46,7 +49,7 @@ void solve(const std::vector<View>& views, const Board& board, const IntrinsicsO
   std::size_t k = 0;
   for (std::size_t i = 0; i < views.size(); ++i)
     if (!r.views[i].rejected) {
-      r.views[i].rms = view_rms(object, views[i].corners, r.rvecs[k], r.tvecs[k], r.K, r.dist);
+      r.views[i].rms = view_rms(obj[k], views[i].corners, r.rvecs[k], r.tvecs[k], r.K, r.dist);
       ++k;
     }
 }
@@ -57,9 +60,18 @@ Intrinsics calibrate_intrinsics(const std::vector<View>& views, cv::Size image_s
                                 const IntrinsicsOptions& o) {
   check_count(static_cast<int>(views.size()), o.min_views, "views with the board found");
   const std::size_t n = board.object_points().size();
-  for (const View& v : views)
-    if (v.corners.size() != n)
+  for (const View& v : views) {
+    if (v.object.empty() && v.corners.size() != n)
       throw std::invalid_argument(v.name + ": " + std::to_string(v.corners.size()) + " corners, the board has " + std::to_string(n));
+    if (!v.object.empty() && v.object.size() != v.corners.size())
+      throw std::invalid_argument(v.name + ": " + std::to_string(v.corners.size()) + " corners but " +
+                                  std::to_string(v.object.size()) + " board points");
+    // A partial view with fewer points than this leaves its homography (so its pose) barely
+    // determined.
+    if (!v.object.empty() && static_cast<int>(v.corners.size()) < kMinCharucoCorners)
+      throw std::invalid_argument(v.name + ": " + std::to_string(v.corners.size()) + " corners, at least " +
+                                  std::to_string(kMinCharucoCorners) + " are needed");
+  }
   Intrinsics r;
   r.image_size = image_size;
   for (const View& v : views) r.views.push_back({v.name, 0, false});

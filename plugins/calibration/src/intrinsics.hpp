@@ -12,8 +12,14 @@ namespace graspflow::calibration {
 
 struct View {
   std::string name;                  // the image file, for the messages
-  std::vector<cv::Point2f> corners;  // find_board()'s corners
+  std::vector<cv::Point2f> corners;  // find_board()'s corners, or the points detect_board() found
+  // The board point of each corner. Empty: every corner of the board, in object_points() order
+  // (a chessboard or circle grid); a partial view (ChArUco) names its own, at least 6.
+  std::vector<cv::Point3f> object = {};
 };
+
+// A view's board points: its own, or the whole board's.
+std::vector<cv::Point3f> view_object_points(const View& v, const Board& board);
 
 struct IntrinsicsOptions {
   int min_views = 5;
@@ -48,7 +54,8 @@ struct Intrinsics {
 };
 
 // std::runtime_error (naming the numbers) with fewer than min_views views, or too few left
-// after rejecting outliers.
+// after rejecting outliers; std::invalid_argument naming a view whose corners do not match its
+// board points.
 Intrinsics calibrate_intrinsics(const std::vector<View>& views, cv::Size image_size, const Board& board,
                                 const IntrinsicsOptions& options = {});
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "calibration_file.hpp"
@@ -112,6 +113,50 @@ TEST(Intrinsics, TooFewViewsAndPoorCoverageAreSaid) {
   EXPECT_LT(r.coverage, 0.75);
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings.back().find("% of the image"), std::string::npos) << r.warnings.back();
+}
+
+// A half turn of the board about its normal must not change which board point corners[0] is
+// (stereo pairs and hand-eye poses are matched corner by corner). On the same picture OpenCV's
+// two detectors start from opposite ends; find_board's corners, and the sector-based detector's
+// after canonical_corner_order, start at object point 0 whatever the turn.
+TEST(Board, CornerOrderIsCanonicalUnderAHalfTurn) {
+  const Board b = board_8x5();
+  ASSERT_TRUE(b.orientation_is_unique());
+  const testing::RenderCamera camera(kK, true_dist(), kSize);
+  const std::vector<cv::Point3f> object = b.object_points();
+  const cv::Vec3d mid(3.5 * b.square, 2 * b.square, 0), r0(0.25, -0.3, 0.05), t0(-0.07, -0.04, 0.42);
+  cv::Matx33d R0;
+  cv::Rodrigues(r0, R0);
+  int reversed_sb = 0, views = 0;
+  for (const double deg : {0.0, 6.0, 90.0, 174.0, 180.0, 186.0}) {
+    // The board turned by `deg` about its normal through its middle.
+    const double a = deg * CV_PI / 180;
+    const cv::Matx33d Rz(std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1);
+    cv::Vec3d r;
+    cv::Rodrigues(R0 * Rz, r);
+    const cv::Vec3d t = t0 + R0 * (mid - Rz * mid);
+    const cv::Mat img = camera.render(b, r, t);
+    std::vector<cv::Point2f> truth;
+    cv::projectPoints(object, r, t, kK, true_dist(), truth);
+    const auto c = find_board(img, b);
+    ASSERT_TRUE(c) << deg << " deg";
+    EXPECT_LT(cv::norm(c->front() - truth.front()), 1.0) << deg << " deg: corners[0] is not object point 0";
+    EXPECT_LT(cv::norm(c->back() - truth.back()), 1.0) << deg << " deg";
+    std::vector<cv::Point2f> sb;
+    ASSERT_TRUE(cv::findChessboardCornersSB(img, b.grid, sb)) << deg << " deg";
+    if (cv::norm(sb.front() - truth.back()) < 1.0) ++reversed_sb;
+    canonical_corner_order(img, b, sb);
+    EXPECT_LT(cv::norm(sb.front() - truth.front()), 1.0) << deg << " deg, sector-based detector";
+    ++views;
+  }
+  std::printf("half turns: the sector-based detector began at the far end in %d of %d views; all canonical after it\n",
+              reversed_sb, views);
+  EXPECT_GT(reversed_sb, 0) << "no view exercised the reordering";
+  Board square_even = b, both_odd = b;
+  square_even.grid = {8, 6};
+  both_odd.grid = {7, 5};
+  EXPECT_FALSE(square_even.orientation_is_unique());
+  EXPECT_FALSE(both_odd.orientation_is_unique());
 }
 
 // Real photographs: OpenCV's left01..left14 (a real camera, 9x6 inner corners; Debian package

@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::function<int()> run;
   graspflow::calibration::add_intrinsics_verb(app, run);
+  graspflow::calibration::add_stereo_verb(app, run);
+  graspflow::calibration::add_hand_eye_verb(app, run);
   CLI11_PARSE(app, argc, argv);
   try {
     return run();

@@ -2,7 +2,9 @@
 // is skipped with its name), runs Zhang's method (src/intrinsics.hpp), prints per-view and total
 // RMS, leaves out outlier views, warns when the views do not cover the image, and writes the
 // OpenCV YAML (and, with --ros, a ROS camera_info YAML); --pictures DIR writes each view with its
-// corners and residuals (x20) and coverage.png. Nothing is written when it fails.
+// corners and residuals (x20) and coverage.png. Nothing is written when it fails. ChArUco boards
+// (--pattern charuco, --board in squares) may be seen in part: a view needs 6 of its corners.
+// 16-bit images (a ToF camera's amplitude) are stretched from their own min..max to 8 bit.
 //   graspflow calibrate intrinsics shots/*.png --board 8x5 --square 0.010 --out calib/camera.yaml
 #include <cstdio>
 #include <filesystem>
@@ -24,23 +26,24 @@ namespace {
 
 struct Args {
   std::vector<std::string> images;
-  std::string board = "8x5", pattern = "chessboard", out, ros, pictures, camera_name = "camera";
-  double square = 0.010;
+  BoardArgs b;
+  std::string out, ros, pictures, camera_name = "camera";
   bool rational = false;
   int min_views = 5;
 };
 
 void write_pictures(const Args& a, const std::vector<View>& views, const Intrinsics& r, const Board& board) {
   fs::create_directories(a.pictures);
-  const std::vector<cv::Point3f> object = board.object_points();
   cv::Mat coverage(r.image_size, CV_8UC3, cv::Scalar(255, 255, 255));
   std::size_t k = 0;
   for (std::size_t i = 0; i < views.size(); ++i) {
-    cv::Mat img = cv::imread(views[i].name, cv::IMREAD_COLOR);
-    cv::drawChessboardCorners(img, board.grid, views[i].corners, true);
+    cv::Mat img;
+    cv::cvtColor(read_grey8(views[i].name), img, cv::COLOR_GRAY2BGR);
+    // A partial (ChArUco) view's corners are not a full grid: drawn as unconnected circles.
+    cv::drawChessboardCorners(img, board.corner_grid(), views[i].corners, views[i].object.empty());
     if (!r.views[i].rejected) {
       std::vector<cv::Point2f> projected;
-      cv::projectPoints(object, r.rvecs[k], r.tvecs[k], r.K, r.dist, projected);
+      cv::projectPoints(view_object_points(views[i], board), r.rvecs[k], r.tvecs[k], r.K, r.dist, projected);
       ++k;
       for (std::size_t j = 0; j < projected.size(); ++j) {
         const cv::Point2f& c = views[i].corners[j];
@@ -57,11 +60,7 @@ void write_pictures(const Args& a, const std::vector<View>& views, const Intrins
 }
 
 int run_intrinsics(const Args& a) {
-  Board board;
-  board.grid = Board::parse_grid(a.board);
-  board.pattern = Board::parse_pattern(a.pattern);
-  board.square = a.square;
-  if (!(a.square > 0)) throw std::invalid_argument("--square must be > 0 (m)");
+  const Board board = make_board(a.b);
   std::vector<View> views;
   cv::Size size;
   std::string size_from;
@@ -69,18 +68,27 @@ int run_intrinsics(const Args& a) {
   graspflow::print_progress(0, static_cast<int>(a.images.size()));
   std::vector<std::string> skipped;
   for (const std::string& path : a.images) {
-    const cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    const cv::Mat img = read_grey8(path);
     if (img.empty()) throw std::runtime_error(path + ": not an image that can be read");
     if (size.area() == 0) size = img.size(), size_from = path;
     if (img.size() != size)
       throw std::runtime_error(path + " is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) + ", " + size_from +
                                " is " + std::to_string(size.width) + "x" + std::to_string(size.height) +
                                ": one calibration is for one camera at one resolution");
-    if (auto corners = find_board(img, board)) views.push_back({path, std::move(*corners)});
-    else skipped.push_back(path);
+    if (auto p = detect_board(img, board)) {
+      // A whole board keeps View::object empty (every corner, in order): the chessboard path.
+      const bool whole = p->image.size() == board.object_points().size() && board.pattern != Board::Pattern::Charuco;
+      views.push_back({path, std::move(p->image), whole ? std::vector<cv::Point3f>{} : std::move(p->object)});
+    } else {
+      skipped.push_back(path);
+    }
     graspflow::print_progress(++done, static_cast<int>(a.images.size()));
   }
-  for (const std::string& s : skipped) std::fprintf(stderr, "skipped %s: no %s found\n", s.c_str(), board.describe().c_str());
+  // A ChArUco view counts with enough corners, not only with the whole board.
+  const std::string what =
+      board.pattern == Board::Pattern::Charuco ? " (at least " + std::to_string(kMinCharucoCorners) + " corners)" : "";
+  for (const std::string& s : skipped)
+    std::fprintf(stderr, "skipped %s: no %s found%s\n", s.c_str(), board.describe().c_str(), what.c_str());
   IntrinsicsOptions o;
   o.rational = a.rational;
   o.min_views = a.min_views;
@@ -120,9 +128,7 @@ void add_intrinsics_verb(CLI::App& app, std::function<int()>& run) {
   auto a = std::make_shared<Args>();
   CLI::App* in = app.add_subcommand("intrinsics", "camera matrix and distortion (Zhang's method) from board images");
   in->add_option("images", a->images, "the board images (one camera, one resolution)")->required()->check(CLI::ExistingFile);
-  in->add_option("--board", a->board, "inner corners (circles) across x down, e.g. 8x5")->capture_default_str();
-  in->add_option("--square", a->square, "m between neighbouring corners")->capture_default_str();
-  in->add_option("--pattern", a->pattern, "chessboard, circles or acircles")->capture_default_str();
+  add_board_options(in, a->b);
   in->add_option("--out", a->out, "OpenCV YAML to write")->required();
   in->add_option("--ros", a->ros, "also write a ROS camera_info YAML");
   in->add_option("--camera-name", a->camera_name, "camera_name in the files")->capture_default_str();

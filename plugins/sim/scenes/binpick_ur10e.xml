@@ -33,6 +33,9 @@
     <material name="table" texture="table" texrepeat="4 4"/>
     <material name="floor" rgba="0.35 0.35 0.37 1"/>
     <material name="dark" rgba="0.15 0.15 0.17 1"/>
+    <!-- [UR10e-binpick] §3.2's calibration board: 8x5 inner corners, 10 mm squares, white margin -->
+    <texture name="calibration_board" type="2d" file="calibration_board.png"/>
+    <material name="calibration_board" texture="calibration_board" specular="0" shininess="0"/>
   </asset>
   <!-- The parts weigh 15-25 g. MuJoCo scales contact stiffness with the bodies' mass, so with the
        default soft contact (solref 0.02) a gripper's squeeze sinks millimetres into such a light
@@ -75,6 +78,10 @@
       <geom type="box" pos="0 0.135 0.045" size="0.19 0.005 0.035" material="bin"/>
       <geom type="box" pos="0 -0.135 0.045" size="0.19 0.005 0.035" material="bin"/>
     </body>
+    <!-- the calibration board, flat on the table beside the bin, for `graspflow calibrate` (docs/calibration.md):
+         11 x 8 squares of 10 mm with the margin; a plane geom, so only rendered, never touched -->
+    <geom name="calibration_board" type="plane" pos="0.35 -0.55 0.8005" size="0.055 0.04 0.001" material="calibration_board"
+          contype="0" conaffinity="0"/>
     <!-- intermediate station: a dark plate where a part is released and detected again -->
     <geom name="station" type="box" pos="0.6 0.12 0.805" size="0.08 0.08 0.005" material="station"/>
     <!-- placing pattern: 3 x 4 holes, 30 mm pitch -->

@@ -25,6 +25,10 @@
     <material name="wall" rgba="0.8 0.8 0.78 1"/>
     <material name="floor" rgba="0.4 0.4 0.42 1"/>
     <material name="dark" rgba="0.15 0.15 0.17 1"/>
+    <!-- a calibration board of 8x5 inner corners, 40 mm squares (the ToF's 176x144 pixels need
+         squares of 9 px or more at the working distance): the texture of the binpick cell's board -->
+    <texture name="calibration_board" type="2d" file="calibration_board.png"/>
+    <material name="calibration_board" texture="calibration_board" specular="0" shininess="0"/>
   </asset>
   <!-- the Barrett WAM + BarrettHand (plugins/arms/models, generated from the DH table) -->
   <include file="../../arms/models/wam_barretthand_defs.xml"/>
@@ -66,6 +70,12 @@
       <geom name="thumb" type="capsule" fromto="-0.01 -0.045 0.005 -0.02 -0.05 0.06" size="0.01" material="skin" contype="0" conaffinity="0"/>
       <geom name="fingers" type="capsule" fromto="-0.01 0.045 0.005 -0.02 0.05 0.07" size="0.011" material="skin" contype="0" conaffinity="0"/>
       <geom name="forearm" type="capsule" fromto="0.05 0 -0.01 0.32 0.08 -0.2" size="0.03" material="sleeve" contype="0" conaffinity="0"/>
+    </body>
+    <!-- the calibration board (11 x 8 squares of 40 mm with the margin, printed on its +z face),
+         parked under the floor; resource sim_board_motion moves it in front of the rig for
+         `graspflow calibrate stereo` (graphs/calibration/handover_tof_lab_sim.yaml) -->
+    <body name="calibration_board" mocap="true" pos="0.6 0 -1">
+      <geom name="calibration_board" type="box" size="0.22 0.16 0.002" material="calibration_board" contype="0" conaffinity="0"/>
     </body>
     <!-- the object handed over: a 6 x 10 x 14 cm printed box, held upright on the palm -->
     <body name="obj_box" pos="0.65 0.05 1.062">

@@ -67,8 +67,9 @@ void RgbdCamera::process(NodeContext& ctx) {
       else if (sigma > 0) d[x] = float(d[x] + sigma * normal(rng));
     }
   }
-  ctx.emit("rgb", Image{out.bgr, "bgr8", frame_id(), cam});
-  ctx.emit("depth", DepthImage{out.depth, frame_id(), cam});
+  const CameraModel shown = output_camera(cam);
+  ctx.emit("rgb", Image{out.bgr, "bgr8", frame_id(), shown});
+  ctx.emit("depth", DepthImage{out.depth, frame_id(), shown});
   ctx.emit("ground_truth", std::move(gt));
   ctx.emit("sensor_pose", pose);
 }
@@ -103,7 +104,7 @@ void MonoCamera::process(NodeContext& ctx) {
   if (encoding == "mono8") cv::cvtColor(out.bgr, image, cv::COLOR_BGR2GRAY);
   auto rng = frame_rng(ctx);
   add_image_noise(image, p.get<double>("noise"), rng);
-  ctx.emit("image", Image{image, encoding, frame_id(), cam});
+  ctx.emit("image", Image{image, encoding, frame_id(), output_camera(cam)});
   ctx.emit("ground_truth", std::move(gt));
   ctx.emit("sensor_pose", pose);
 }
@@ -161,13 +162,17 @@ void StereoCamera::process(NodeContext& ctx) {
   auto rng = frame_rng(ctx);
   add_image_noise(left_grey, p.get<double>("noise"), rng);
   add_image_noise(right_grey, p.get<double>("noise"), rng);
+  // `calibration` is the left camera's: the left image and the disparity (of the left view) carry
+  // it, and depth from disparity then uses its focal length, as on a calibrated real head. The
+  // disparity itself is the true one.
+  const CameraModel shown = output_camera(cam);
   Disparity disparity;
-  disparity.focal_px = cam.fx;
+  disparity.focal_px = shown.fx;
   disparity.baseline_m = baseline;
   disparity.frame_id = frame_id();
-  disparity.camera = cam;
+  disparity.camera = shown;
   disparity.disparity = cam.fx * baseline / left.depth;  // NaN depth stays NaN
-  ctx.emit("left", Image{left_grey, "mono8", frame_id(), cam});
+  ctx.emit("left", Image{left_grey, "mono8", frame_id(), shown});
   ctx.emit("right", Image{right_grey, "mono8", frame_id() + "_right", cam});
   ctx.emit("disparity", std::move(disparity));
   ctx.emit("ground_truth", std::move(gt));

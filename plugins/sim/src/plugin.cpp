@@ -11,4 +11,5 @@ GRASPFLOW_PLUGIN("sim", "0.1.0", GRASPFLOW_NODE(sim::RgbdCamera, "sim_rgbd_camer
                  GRASPFLOW_NODE(sim::ViewStats, "sim_view_stats"),
                  GRASPFLOW_NODE(sim::TruthToGrasp, "truth_to_grasp"),
                  GRASPFLOW_RESOURCE(sim::SimWorldResource, "sim_world"), GRASPFLOW_RESOURCE(sim::SimArmResource, "sim_arm"),
-                 GRASPFLOW_RESOURCE(sim::SimGripperResource, "sim_gripper"))
+                 GRASPFLOW_RESOURCE(sim::SimGripperResource, "sim_gripper"),
+                 GRASPFLOW_RESOURCE(sim::SimBoardMotionResource, "sim_board_motion"))

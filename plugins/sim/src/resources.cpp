@@ -79,4 +79,35 @@ std::shared_ptr<arms::GripperBackend> SimGripperResource::create(ResourceContext
   return std::make_shared<SimGripper>(arms::gripper_limits(model), ctx.shared_resource<World>("world"), cfg);
 }
 
+Contract SimBoardMotionResource::describe() {
+  Contract c("Moves a calibration board (a mocap body of the scene) through seeded random poses in front of the cameras, "
+             "holding each for `hold` s of simulation time");
+  c.provides<BoardMotion>();
+  c.resource<World>("world", "world", "the sim_world the board is in");
+  c.param<std::string>("body", "calibration_board", "the scene's mocap body that carries the board");
+  c.required_param<std::vector<double>>("center", "world point (x y z, m) the board's centre hovers around").size(3);
+  c.required_param<std::vector<double>>("facing", "world point (x y z, m) the board faces: the cameras").size(3);
+  c.param<double>("spread", 0.1, "m: uniform +- offset of the centre per axis").range(0, 2);
+  c.param<double>("max_tilt", 30, "deg: largest turn away from facing the cameras").range(0, 80);
+  c.param<double>("hold", 1.0, "s of simulation time per pose").range(0.01, 100);
+  c.param<std::int64_t>("count", 40, "poses, repeated after the last").range(1, 10000);
+  c.param<std::int64_t>("seed", 1, "seed of the poses").at_least(0);
+  return c;
+}
+
+std::shared_ptr<BoardMotion> SimBoardMotionResource::create(ResourceContext& ctx) {
+  const Params& p = ctx.params();
+  BoardMotionOptions o;
+  o.body = p.get<std::string>("body");
+  const auto c = p.get<std::vector<double>>("center"), f = p.get<std::vector<double>>("facing");
+  o.center = Eigen::Vector3d(c[0], c[1], c[2]);
+  o.facing = Eigen::Vector3d(f[0], f[1], f[2]);
+  o.spread = p.get<double>("spread");
+  o.max_tilt = p.get<double>("max_tilt");
+  o.hold = p.get<double>("hold");
+  o.count = static_cast<int>(p.get<std::int64_t>("count"));
+  o.seed = static_cast<unsigned>(p.get<std::int64_t>("seed"));
+  return std::make_shared<BoardMotion>(ctx.shared_resource<World>("world"), o);
+}
+
 }  // namespace graspflow::sim

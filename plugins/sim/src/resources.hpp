@@ -6,6 +6,7 @@
 
 #include "graspflow/contract.hpp"
 #include "graspflow/resource.hpp"
+#include "board_motion.hpp"
 #include "sim_arm.hpp"
 #include "world.hpp"
 
@@ -22,6 +23,11 @@ struct SimArmResource {
 struct SimGripperResource {
   static Contract describe();
   static std::shared_ptr<arms::GripperBackend> create(ResourceContext& ctx);
+};
+
+struct SimBoardMotionResource {
+  static Contract describe();
+  static std::shared_ptr<BoardMotion> create(ResourceContext& ctx);
 };
 
 }  // namespace graspflow::sim

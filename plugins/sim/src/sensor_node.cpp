@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <opencv2/core.hpp>
 
+#include "calibration_file.hpp"
 #include "graspflow/did_you_mean.hpp"
 
 namespace graspflow::sim {
@@ -41,6 +42,11 @@ void SensorNode::declare_common(Contract& c, int width, int height, double fps, 
   c.param<bool>("masks", true, "render a segmentation for the ground truth's masks, boxes and visibility; false: poses only (faster)");
   c.param<bool>("visibility", true, "compute each object's visible fraction (one more render per object in view)");
   c.param<std::string>("frame_id", "", "optical frame name of the outputs; empty: <node>_optical");
+  c.param<std::string>("calibration", "",
+                       "camera calibration file (OpenCV FileStorage or ROS camera_info YAML, relative to the graph) "
+                       "whose K and distortion the outputs' CameraModel carries instead of the simulator's exact "
+                       "camera; empty: exact")
+      .file();
 }
 
 void SensorNode::fail(const NodeContext& ctx, const std::string& param, const std::string& message) const {
@@ -86,6 +92,19 @@ void SensorNode::start_sensor(NodeContext& ctx, int render_w, int render_h) {
   masks_ = p.get<bool>("masks");
   visibility_ = masks_ && p.get<bool>("visibility");
   if (frame_id_.empty()) frame_id_ = ctx.node_name() + "_optical";
+  calibrated_.reset();
+  if (const std::string file = p.get<std::string>("calibration"); !file.empty()) {
+    try {
+      calibrated_ = calibration::to_camera_model(calibration::read_calibration(file));
+    } catch (const std::exception& e) {
+      fail(ctx, "calibration", e.what());
+    }
+    if (calibrated_->width != width_ || calibrated_->height != height_)
+      fail(ctx, "calibration",
+           "'" + file + "' is for " + std::to_string(calibrated_->width) + "x" + std::to_string(calibrated_->height) +
+               " images, the node's are " + std::to_string(width_) + "x" + std::to_string(height_) +
+               " (width, height)");
+  }
   data_ = world_->make_data();
   try {
     renderer_ = std::make_unique<Renderer>(*world_, render_w, render_h);

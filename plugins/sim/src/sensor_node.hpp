@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -22,7 +23,7 @@ class SensorNode : public Node {
   explicit SensorNode(std::string type) : type_(std::move(type)) {}
 
   // Parameters every sim sensor has: world, mount (camera or body + offset), size, fovy, fps,
-  // count, noise seed, frame_id.
+  // count, noise seed, frame_id, calibration.
   static void declare_common(Contract& c, int width, int height, double fps, const std::string& camera);
 
   // Takes the graph's world, resolves the mount and creates a renderer of render_w x render_h.
@@ -33,6 +34,11 @@ class SensorNode : public Node {
 
   // A thrown error that names the node, its type and the parameter.
   [[noreturn]] void fail(const NodeContext& ctx, const std::string& param, const std::string& message) const;
+
+  // The CameraModel the outputs carry: the `calibration` file's K and distortion when one is set
+  // (a real cell runs on calibrated intrinsics, not on the true ones), else `exact`. Rendering
+  // and ground truth always use the exact camera.
+  CameraModel output_camera(const CameraModel& exact) const { return calibrated_ ? *calibrated_ : exact; }
 
   // world_T_optical of the sensor in the current state (after begin_frame).
   Eigen::Isometry3d sensor_pose() const;
@@ -65,6 +71,7 @@ class SensorNode : public Node {
   std::int64_t period_ns_ = 0;
   std::string frame_id_;
   bool masks_ = true, visibility_ = true;
+  std::optional<CameraModel> calibrated_;
 };
 
 // Adds zero-mean Gaussian noise of `sigma` grey levels to an 8-bit image.

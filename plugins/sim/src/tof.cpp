@@ -69,7 +69,9 @@ void TofCamera::process(NodeContext& ctx) {
   TofFrame frame = simulate_tof(ss.depth, albedo, supersample_, cam, tof_, noisy ? &rng : nullptr);
   frame.cloud.frame_id = frame_id() + "_origin";
   ctx.emit("cloud", std::move(frame.cloud));
-  ctx.emit("amplitude", Image{frame.amplitude, "mono16", frame_id(), cam});
+  // The cloud is the sensor's own measurement; the amplitude image carries the calibrated camera
+  // (`calibration`), which is what a cell registering it to another camera works with.
+  ctx.emit("amplitude", Image{frame.amplitude, "mono16", frame_id(), output_camera(cam)});
   ctx.emit("ground_truth", std::move(gt));
   ctx.emit("sensor_pose", pose);
 }

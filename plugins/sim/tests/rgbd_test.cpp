@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 #include <opencv2/imgproc.hpp>
 
@@ -234,4 +236,66 @@ TEST(SimRgbdCamera, BadParametersNameTheNodeAndParameter) {
       EXPECT_NE(std::string(e.what()).find("width"), std::string::npos) << e.what();
     }
   }
+}
+
+// A calibration file makes the cameras attach its K and distortion, not the simulator's exact
+// camera: fx 3 % off the truth, as a slightly wrong calibration would be. Both file formats.
+TEST(SimCameras, CalibrationFileGivesTheOutputsItsCameraModel) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "graspflow_sim_calibration";
+  std::filesystem::create_directories(dir);
+  // At 160x120 the true focal length is kF / 4 = 147.34 px; short decimals survive the ROS text.
+  const double fx = 151.75, fy = 150.25, cx = 80.75, cy = 58.5;
+  const std::string opencv_file = (dir / "kinect.yaml").string(), ros_file = (dir / "camera_info.yaml").string();
+  {
+    cv::FileStorage f(opencv_file, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
+    f << "image_width" << 160 << "image_height" << 120;
+    f << "camera_matrix" << (cv::Mat_<double>(3, 3) << fx, 0, cx, 0, fy, cy, 0, 0, 1);
+    f << "distortion_coefficients" << (cv::Mat_<double>(1, 5) << -0.05, 0.01, 0, 0, 0);
+  }
+  std::ofstream(ros_file) << "image_width: 160\nimage_height: 120\ncamera_name: lab\ncamera_matrix:\n  rows: 3\n  cols: 3\n"
+                          << "  data: [" << fx << ", 0, " << cx << ", 0, " << fy << ", " << cy << ", 0, 0, 1]\n"
+                          << "distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n"
+                          << "  data: [-0.05, 0.01, 0, 0, 0]\n";
+  auto expect_file_model = [&](const gf::CameraModel& m, const std::string& what) {
+    EXPECT_NEAR(m.fx, fx, 1e-6) << what;
+    EXPECT_NEAR(m.fy, fy, 1e-6) << what;
+    EXPECT_NEAR(m.cx, cx, 1e-6) << what;
+    EXPECT_NEAR(m.cy, cy, 1e-6) << what;
+    EXPECT_EQ(m.distortion, (std::vector<double>{-0.05, 0.01, 0, 0, 0})) << what;
+  };
+  auto rgbd = plugin_node("sim_rgbd_camera");
+  rgbd.resources(sim_test::world(scene("ur5_kinect.xml")))
+      .params("{camera: kinect, count: 1, width: 160, height: 120, calibration: '" + opencv_file + "'}");
+  const auto r = rgbd.run();
+  ASSERT_TRUE(r.ok) << r.error;
+  const auto& rgb = rgbd.outputs("rgb")[0].get<gf::Image>();
+  ASSERT_TRUE(rgb.camera.has_value());
+  expect_file_model(*rgb.camera, "rgb");
+  expect_file_model(*rgbd.outputs("depth")[0].get<gf::DepthImage>().camera, "depth");
+  std::printf("calibrated sim camera: fx %.3f from the file, the simulator's is %.3f\n", rgb.camera->fx, kF / 4);
+
+  auto mono = plugin_node("sim_mono_camera");
+  mono.resources(sim_test::world(scene("ur5_kinect.xml")))
+      .params("{camera: kinect, count: 1, width: 160, height: 120, masks: false, calibration: '" + ros_file + "'}");
+  const auto m = mono.run();
+  ASSERT_TRUE(m.ok) << m.error;
+  expect_file_model(*mono.outputs("image")[0].get<gf::Image>().camera, "mono (ROS file)");
+
+  // A file for another image size names the node, the file and both sizes; a malformed one its key.
+  auto other = plugin_node("sim_rgbd_camera");
+  other.resources(sim_test::world(scene("ur5_kinect.xml"))).params("{camera: kinect, count: 1, calibration: '" + opencv_file + "'}");
+  const auto e = other.run();
+  EXPECT_FALSE(e.ok);
+  EXPECT_NE(e.error.find("node 'node' (sim_rgbd_camera): parameter 'calibration': '" + opencv_file +
+                         "' is for 160x120 images, the node's are 640x480"),
+            std::string::npos)
+      << e.error;
+  const std::string bad = (dir / "bad.yaml").string();
+  std::ofstream(bad) << "image_width: 160\nimage_height: 120\n";
+  auto broken = plugin_node("sim_mono_camera");
+  broken.resources(sim_test::world(scene("ur5_kinect.xml")))
+      .params("{camera: kinect, count: 1, width: 160, height: 120, calibration: '" + bad + "'}");
+  const auto b = broken.run();
+  EXPECT_FALSE(b.ok);
+  EXPECT_NE(b.error.find("parameter 'calibration': " + bad + ": 'camera_matrix' is missing"), std::string::npos) << b.error;
 }

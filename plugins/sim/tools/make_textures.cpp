@@ -60,16 +60,28 @@ cv::Mat speckle(int size, std::mt19937& rng) {
   return img;
 }
 
+// Calibration board: [UR10e-binpick] §3.2's chessboard of 9x6 squares (8x5 inner corners) with a
+// one-square white margin, `px` pixels per square. The square at the first inner corner's
+// top-left is dark, the convention calibration's find_board orders corners by.
+cv::Mat chessboard(int squares_x, int squares_y, int px) {
+  cv::Mat img((squares_y + 2) * px, (squares_x + 2) * px, CV_8UC3, cv::Scalar(235, 235, 235));
+  for (int y = 0; y < squares_y; ++y)
+    for (int x = 0; x < squares_x; ++x)
+      if ((x + y) % 2 == 0) img(cv::Rect((x + 1) * px, (y + 1) * px, px, px)).setTo(cv::Scalar(20, 20, 20));
+  return img;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string dir = argc > 1 ? argv[1] : ".";
   std::mt19937 rng(20240601u);
-  const bool ok = cv::imwrite(dir + "/wood.png", wood(256, rng)) && cv::imwrite(dir + "/speckle.png", speckle(256, rng));
+  const bool ok = cv::imwrite(dir + "/wood.png", wood(256, rng)) && cv::imwrite(dir + "/speckle.png", speckle(256, rng)) &&
+                  cv::imwrite(dir + "/calibration_board.png", chessboard(9, 6, 64));
   if (!ok) {
     std::fprintf(stderr, "cannot write the textures into '%s'\n", dir.c_str());
     return 1;
   }
-  std::printf("wrote %s/wood.png and %s/speckle.png\n", dir.c_str(), dir.c_str());
+  std::printf("wrote wood.png, speckle.png and calibration_board.png into %s\n", dir.c_str());
   return 0;
 }

@@ -1,0 +1,19 @@
+graph: handover_tof_lab_sim
+description: The handover cell's ToF and lab camera see a calibration board moved in front of the rig; the pairs with the board in both are kept for `graspflow calibrate stereo`
+# graspflow run graphs/calibration/handover_tof_lab_sim.yaml
+# graspflow calibrate stereo --left /tmp/graspflow_calibration/handover_pictures/lab_*.png \
+#     --right /tmp/graspflow_calibration/handover_pictures/tof_*.png --board 8x5 --square 0.040 --out handover_tof_lab.yaml
+resources:
+  world: {type: sim_world, params: {scene: ../../plugins/sim/scenes/handover.xml}}
+  # 0.55-0.75 m in front of the rig (at (0.9, -0.9, 1.4), looking at the hand-over area), facing it.
+  board: {type: sim_board_motion, params: {world: world, center: [0.72, -0.36, 1.16], facing: [0.93, -0.89, 1.4],
+                                           spread: 0.08, max_tilt: 35, hold: 1.0, count: 60}}
+nodes:
+  # Both at 4 fps (each ToF frame has its lab frame at the same timestamp; the board holds each pose 1 s).
+  lab: {type: sim_mono_camera, params: {world: world, camera: lab_camera, fps: 4, noise: 2, masks: false, visibility: false}}
+  tof: {type: sim_tof_camera, params: {world: world, camera: tof, fps: 4, masks: false, visibility: false}}
+  capture: {type: board_capture, params: {board: 8x5, count: 30, min_interval: 0.9, min_motion: 10,
+                                          pictures: /tmp/graspflow_calibration/handover_pictures, name: lab, name2: tof}}
+edges:
+  - lab.image -> capture.image
+  - tof.amplitude -> capture.image2

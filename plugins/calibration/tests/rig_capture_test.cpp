@@ -1,0 +1,60 @@
+// The handover cell's ToF <-> lab camera calibration in simulation, as a user runs it
+// (graphs/calibration/handover_tof_lab_sim.yaml through the CLI, fewer views for speed): the
+// simulator waves the board in front of the rig, board_capture keeps the pairs with the board in
+// both cameras (the ToF's 16-bit amplitude as it came), and `graspflow calibrate stereo` on them
+// finds the rig's truth: the ToF 60 mm to the right of the lab camera, optical axes parallel
+// (plugins/sim/scenes/handover.xml) — within the issue's 2 mm / 0.2 deg.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <unistd.h>
+
+#include "shell_run.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using graspflow::calibration::testing::ShellRun;
+ShellRun sh(const std::string& cmd) { return graspflow::calibration::testing::shell(cmd); }
+
+TEST(RigCaptureSim, TofToLabCameraExtrinsicsFromTheKeptPairsAreWithinTheBar) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("graspflow_rig_capture_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string pics = (dir / "pictures").string();
+  const ShellRun run = sh(std::string(GRASPFLOW_CLI) + " run '" + GRASPFLOW_SOURCE_DIR +
+                          "/graphs/calibration/handover_tof_lab_sim.yaml' -q --set capture.count=12 --set capture.pictures='" + pics + "'");
+  ASSERT_EQ(run.status, 0) << run.output;
+  ASSERT_TRUE(fs::exists(fs::path(pics) / "tof_11.png"));
+  const cv::Mat tof = cv::imread((fs::path(pics) / "tof_00.png").string(), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(tof.depth(), CV_16U) << "the amplitude is kept as the ToF gave it";
+  EXPECT_EQ(tof.size(), cv::Size(176, 144));
+
+  const std::string out = (dir / "tof_lab.yaml").string();
+  const ShellRun st = sh(std::string(GRASPFLOW_CALIBRATE) + " stereo --left '" + pics + "'/lab_*.png --right '" + pics +
+                         "'/tof_*.png --board 8x5 --square 0.040 --out '" + out + "'");
+  ASSERT_EQ(st.status, 0) << st.output;
+  cv::FileStorage fs(out, cv::FileStorage::READ);
+  cv::Mat R, T;
+  fs["R"] >> R;
+  fs["T"] >> T;
+  ASSERT_EQ(T.total(), 3u);
+  const cv::Vec3d t(T.reshape(1, 3));
+  const double angle = std::acos(std::clamp((cv::trace(R)[0] - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+  // x_tof = R x_lab + T: the ToF's optical centre is 0.06 m along the lab camera's +x.
+  const cv::Vec3d truth(-0.06, 0, 0);
+  std::printf("ToF <-> lab camera from 12 simulated pairs: T [%.4f %.4f %.4f] m (true [-0.06 0 0]), %.3f mm off, rotation %.3f deg "
+              "(true 0)\n",
+              t[0], t[1], t[2], cv::norm(t - truth) * 1000, angle);
+  EXPECT_LT(cv::norm(t - truth), 0.002);
+  EXPECT_LT(angle, 0.2);
+  fs::remove_all(dir);
+}
+
+}  // namespace

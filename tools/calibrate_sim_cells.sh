@@ -1,0 +1,36 @@
+#!/bin/sh
+# Calibrates the simulated cells the way docs/calibration.md calibrates a real one, and writes the
+# results the cells' graphs read (graphs/calibration/*.yaml):
+#   binpick_ur10e: the automatic hand-eye capture (30 poses over the board), then intrinsics from
+#                  its pictures and the hand-eye solved with them -> binpick_camera.yaml,
+#                  binpick_hand_eye.yaml
+#   handover:      the board waved in front of the rig, 30 pairs -> ToF <-> lab camera,
+#                  handover_tof_lab.yaml
+# About 1.5 minutes on 2 cores. Pictures go to a temporary folder (kept with -k).
+#
+#   tools/calibrate_sim_cells.sh [BUILD_DIR] [-k]
+set -eu
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=build
+if [ $# -gt 0 ] && [ -d "$1" ]; then build=$1; shift; fi
+keep=0
+[ "${1:-}" = "-k" ] && keep=1
+cd "$here"
+bin="$build/bin"
+work=$(mktemp -d)
+[ $keep = 1 ] || trap 'rm -rf "$work"' EXIT
+out=graphs/calibration
+
+"$bin/graspflow" run graphs/calibration/binpick_hand_eye_sim.yaml -q \
+  --set capture.out="$work/binpick_hand_eye_truth_intrinsics.yaml" --set capture.pictures="$work/binpick"
+"$bin/graspflow-calibrate" intrinsics "$work"/binpick/pose_*.png --board 8x5 --square 0.010 \
+  --camera-name binpick_eye_in_hand --out "$out/binpick_camera.yaml" --ros "$out/binpick_camera_info.yaml"
+"$bin/graspflow-calibrate" hand-eye "$work"/binpick/pose_*.png --poses "$work/binpick/poses.yaml" \
+  --intrinsics "$out/binpick_camera.yaml" --setup eye-in-hand --board 8x5 --square 0.010 \
+  --parent tool0 --child camera_optical --out "$out/binpick_hand_eye.yaml"
+
+"$bin/graspflow" run graphs/calibration/handover_tof_lab_sim.yaml -q --set capture.pictures="$work/handover"
+"$bin/graspflow-calibrate" stereo --left "$work"/handover/lab_*.png --right "$work"/handover/tof_*.png \
+  --board 8x5 --square 0.040 --out "$out/handover_tof_lab.yaml"
+[ $keep = 1 ] && echo "pictures kept in $work"
+echo "wrote $out/binpick_camera.yaml, binpick_camera_info.yaml, binpick_hand_eye.yaml, handover_tof_lab.yaml"
