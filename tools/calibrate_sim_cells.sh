@@ -6,7 +6,9 @@
 #                  binpick_hand_eye.yaml
 #   handover:      the board waved in front of the rig, 30 pairs -> ToF <-> lab camera,
 #                  handover_tof_lab.yaml
-# About 1.5 minutes on 2 cores. Pictures go to a temporary folder (kept with -k).
+#   ur5_kinect:    the board waved under the Kinect, 30 views -> ur5_kinect_camera.yaml
+#   stereo_rt100:  the board waved in front of the Triclops, 30 pairs -> stereo_rt100_triclops.yaml
+# About 3 minutes on 2 cores. Pictures go to a temporary folder (kept with -k).
 #
 #   tools/calibrate_sim_cells.sh [BUILD_DIR] [-k]
 set -eu
@@ -32,5 +34,14 @@ out=graphs/calibration
 "$bin/graspflow" run graphs/calibration/handover_tof_lab_sim.yaml -q --set capture.pictures="$work/handover"
 "$bin/graspflow-calibrate" stereo --left "$work"/handover/lab_*.png --right "$work"/handover/tof_*.png \
   --board 8x5 --square 0.040 --out "$out/handover_tof_lab.yaml"
-[ $keep = 1 ] && echo "pictures kept in $work"
-echo "wrote $out/binpick_camera.yaml, binpick_camera_info.yaml, binpick_hand_eye.yaml, handover_tof_lab.yaml"
+
+"$bin/graspflow" run graphs/calibration/ur5_kinect_intrinsics_sim.yaml -q --set capture.pictures="$work/kinect"
+"$bin/graspflow-calibrate" intrinsics "$work"/kinect/kinect_*.png --board 8x5 --square 0.025 \
+  --camera-name kinect --out "$out/ur5_kinect_camera.yaml"
+
+"$bin/graspflow" run graphs/calibration/stereo_rt100_stereo_sim.yaml -q --set capture.pictures="$work/triclops"
+"$bin/graspflow-calibrate" stereo --left "$work"/triclops/left_*.png --right "$work"/triclops/right_*.png \
+  --board 8x5 --square 0.025 --out "$out/stereo_rt100_triclops.yaml"
+if [ $keep = 1 ]; then echo "pictures kept in $work"; fi
+echo "wrote $out: binpick_camera.yaml, binpick_camera_info.yaml, binpick_hand_eye.yaml, handover_tof_lab.yaml," \
+  "ur5_kinect_camera.yaml, stereo_rt100_triclops.yaml"

@@ -19,4 +19,4 @@ distortion_coefficients: !!opencv-matrix
 rms: 6.9375437114667898e-02
 board: "chessboard 8x5, 0.01 m"
 views: 30
-calibration_time: "2026-12-16T14:11:23Z"
+calibration_time: "2026-12-16T14:36:59Z"

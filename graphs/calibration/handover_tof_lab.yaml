@@ -68,7 +68,7 @@ epipolar_error_max: 4.0147399902343750e-01
 baseline: 5.9982940629775890e-02
 board: "chessboard 8x5, 0.04 m"
 views: 30
-calibration_time: "2026-12-16T14:11:56Z"
+calibration_time: "2026-12-16T14:38:08Z"
 left_T_right: !!opencv-matrix
    rows: 4
    cols: 4

@@ -228,5 +228,38 @@ TEST_F(CalibrateCli, StereoBadInputExitsOneAndWritesNothing) {
   expect_error("--left" + quoted(lefts) + " --right" + quoted(bad), "right image " + bad[1] + ": no such file");
 }
 
+// hand-eye: the counts of pictures and poses differ, a pose that is not rigid (FILE:LINE), a board
+// whose pose is ambiguous, intrinsics for another image size — each exits 1, no file written.
+TEST_F(CalibrateCli, HandEyeBadInputIsAClearErrorAndWritesNothing) {
+  const std::string out = (dir / "hand_eye_never.yaml").string(), cam = (dir / "he_camera.yaml").string();
+  ASSERT_EQ(run("intrinsics" + images + " --board 8x5 --square 0.02 --out '" + cam + "'").status, 0);
+  auto poses_file = [&](const std::string& name, int count, const std::string& quaternion) {
+    const std::string path = (dir / name).string();
+    std::ofstream f(path);
+    f << "poses:\n";
+    for (int i = 0; i < count; ++i) f << "  - {translation: [0.1, 0.2, " << 0.3 + 0.01 * i << "], quaternion: " << quaternion << "}\n";
+    return path;
+  };
+  ToolRun r = run("hand-eye" + images + " --poses '" + poses_file("seven.yaml", 7, "[0, 0, 0, 1]") + "' --intrinsics '" + cam +
+                  "' --square 0.02 --min-views 3 --out '" + out + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("8 images but 7 robot poses"), std::string::npos) << r.output;
+  r = run("hand-eye" + images + " --poses '" + poses_file("scaled.yaml", 8, "[0, 0, 0, 2]") + "' --intrinsics '" + cam +
+          "' --square 0.02 --out '" + out + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("scaled.yaml:2: 'quaternion' (x y z w) has norm 2"), std::string::npos) << r.output;
+  const std::string good = poses_file("eight.yaml", 8, "[0, 0, 0, 1]");
+  r = run("hand-eye" + images + " --poses '" + good + "' --intrinsics '" + cam + "' --board 9x7 --square 0.02 --out '" + out + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("hand-eye calibration needs one count even and one odd"), std::string::npos) << r.output;
+  const std::string big = (dir / "he_big.png").string();
+  cv::imwrite(big, cv::Mat(480, 640, CV_8U, cv::Scalar(128)));
+  r = run("hand-eye '" + big + "' --poses '" + poses_file("one.yaml", 1, "[0, 0, 0, 1]") + "' --intrinsics '" + cam +
+          "' --square 0.02 --out '" + out + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("he_big.png is 640x480, " + cam + " is for 320x240"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace
 }  // namespace graspflow::calibration

@@ -1,5 +1,6 @@
 // The handover cell's ToF <-> lab camera calibration in simulation, as a user runs it
-// (graphs/calibration/handover_tof_lab_sim.yaml through the CLI, fewer views for speed): the
+// (graphs/calibration/handover_tof_lab_sim.yaml through the CLI; 14 views and no ToF supersampling
+// for speed: mixed pixels at depth edges do not matter to a board in front of the rig): the
 // simulator waves the board in front of the rig, board_capture keeps the pairs with the board in
 // both cameras (the ToF's 16-bit amplitude as it came), and `graspflow calibrate stereo` on them
 // finds the rig's truth: the ToF 60 mm to the right of the lab camera, optical axes parallel
@@ -29,9 +30,9 @@ TEST(RigCaptureSim, TofToLabCameraExtrinsicsFromTheKeptPairsAreWithinTheBar) {
   fs::remove_all(dir);
   const std::string pics = (dir / "pictures").string();
   const ShellRun run = sh(std::string(GRASPFLOW_CLI) + " run '" + GRASPFLOW_SOURCE_DIR +
-                          "/graphs/calibration/handover_tof_lab_sim.yaml' -q --set capture.count=12 --set capture.pictures='" + pics + "'");
+                          "/graphs/calibration/handover_tof_lab_sim.yaml' -q --set capture.count=14 --set tof.supersample=1 --set capture.pictures='" + pics + "'");
   ASSERT_EQ(run.status, 0) << run.output;
-  ASSERT_TRUE(fs::exists(fs::path(pics) / "tof_11.png"));
+  ASSERT_TRUE(fs::exists(fs::path(pics) / "tof_13.png"));
   const cv::Mat tof = cv::imread((fs::path(pics) / "tof_00.png").string(), cv::IMREAD_UNCHANGED);
   EXPECT_EQ(tof.depth(), CV_16U) << "the amplitude is kept as the ToF gave it";
   EXPECT_EQ(tof.size(), cv::Size(176, 144));
@@ -49,7 +50,7 @@ TEST(RigCaptureSim, TofToLabCameraExtrinsicsFromTheKeptPairsAreWithinTheBar) {
   const double angle = std::acos(std::clamp((cv::trace(R)[0] - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
   // x_tof = R x_lab + T: the ToF's optical centre is 0.06 m along the lab camera's +x.
   const cv::Vec3d truth(-0.06, 0, 0);
-  std::printf("ToF <-> lab camera from 12 simulated pairs: T [%.4f %.4f %.4f] m (true [-0.06 0 0]), %.3f mm off, rotation %.3f deg "
+  std::printf("ToF <-> lab camera from 14 simulated pairs: T [%.4f %.4f %.4f] m (true [-0.06 0 0]), %.3f mm off, rotation %.3f deg "
               "(true 0)\n",
               t[0], t[1], t[2], cv::norm(t - truth) * 1000, angle);
   EXPECT_LT(cv::norm(t - truth), 0.002);

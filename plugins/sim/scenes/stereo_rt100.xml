@@ -30,6 +30,9 @@
     <material name="table" texture="table" texrepeat="4 4"/>
     <material name="floor" rgba="0.35 0.35 0.37 1"/>
     <material name="dark" rgba="0.15 0.15 0.17 1"/>
+    <!-- the calibration board (8x5 inner corners, 25 mm squares: 7 px and more in the Triclops' 320x240 views) -->
+    <texture name="calibration_board" type="2d" file="calibration_board.png"/>
+    <material name="calibration_board" texture="calibration_board" specular="0" shininess="0"/>
   </asset>
   <!-- the UMI RT100 + two-finger gripper (plugins/arms/models, generated from the DH table) -->
   <include file="../../arms/models/rt100_gripper_defs.xml"/>
@@ -68,6 +71,11 @@
     <body name="obj_cylinder" pos="0.33 0.04 0.81">
       <freejoint/>
       <geom type="cylinder" size="0.04 0.06" material="speckle_cylinder" mass="0.2"/>
+    </body>
+    <!-- the calibration board (11 x 8 squares of 25 mm with the margin), parked under the floor;
+         resource sim_board_motion moves it in front of the camera (graphs/calibration/) -->
+    <body name="calibration_board" mocap="true" pos="0 0 -1">
+      <geom name="calibration_board" type="box" size="0.1375 0.1000 0.002" material="calibration_board" contype="0" conaffinity="0"/>
     </body>
   </worldbody>
 </mujoco>

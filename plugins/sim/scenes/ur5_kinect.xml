@@ -31,6 +31,9 @@
              markrgb="0.55 0.55 0.53" width="256" height="256"/>
     <material name="tabletop" texture="tabletop" texrepeat="3 3"/>
     <material name="dark" rgba="0.15 0.15 0.17 1"/>
+    <!-- the calibration board (8x5 inner corners, 25 mm squares: 25 px and more in the Kinect's view half a metre away) -->
+    <texture name="calibration_board" type="2d" file="calibration_board.png"/>
+    <material name="calibration_board" texture="calibration_board" specular="0" shininess="0"/>
   </asset>
 
   <!-- the UR5 + Robotiq 2F-85 (plugins/arms/models, generated from the DH table) -->
@@ -82,6 +85,11 @@
     <body name="obj_pink_cube" pos="0.4 0 0.22">
       <freejoint/>
       <geom name="pink_cube" type="box" size="0.025 0.025 0.025" material="pink" mass="0.1"/>
+    </body>
+    <!-- the calibration board (11 x 8 squares of 25 mm with the margin), parked under the floor;
+         resource sim_board_motion moves it in front of the camera (graphs/calibration/) -->
+    <body name="calibration_board" mocap="true" pos="0 0 -1">
+      <geom name="calibration_board" type="box" size="0.1375 0.1000 0.002" material="calibration_board" contype="0" conaffinity="0"/>
     </body>
   </worldbody>
 </mujoco>
