@@ -216,12 +216,13 @@ TEST(Cli, UnknownVerbsRunTheMatchingExecutableNextToTheCli) {
 }
 
 TEST(Cli, SigintDrainsStopsEveryNodeAndExits130) {
-  const std::string stop_file = tmp("sigint_stop.txt"), report = tmp("sigint.json");
+  const std::string stop_file = tmp("sigint_stop.txt"), first_file = tmp("sigint_first.txt"), report = tmp("sigint.json");
   std::remove(stop_file.c_str());
+  std::remove(first_file.c_str());
   const std::string graph = write("live.yaml", R"(graph: live
 nodes:
   src: {type: counter, params: {count: -1, period_ms: 2}}
-  rec: {type: record, params: {stop_file: )" + stop_file + R"(}}
+  rec: {type: record, params: {stop_file: )" + stop_file + ", first_file: " + first_file + R"(}}
 edges: [src.value -> rec.in]
 )");
   const pid_t pid = fork();
@@ -232,7 +233,10 @@ edges: [src.value -> rec.in]
           report.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  // SIGINT once frames flow (a sanitizer build under load takes seconds to load the plugins), then
+  // a few more frames.
+  for (int i = 0; i < 600 && !std::ifstream(first_file); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);

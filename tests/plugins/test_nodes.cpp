@@ -124,11 +124,14 @@ class Record : public gf::Node {
     c.param<double>("sleep_ms", 0.0, "time to sleep per call (a slow consumer)").range(0, 1e4);
     c.param<std::string>("stop_file", "", "stop() writes the number of values seen into this file");
     c.param<std::int64_t>("end_after", 0, "end the run (NodeContext::end_run) after this many values (0: never)").at_least(0);
+    c.param<std::string>("first_file", "", "the first value is written into this file (a test waits for a running graph)");
     return c;
   }
   void process(gf::NodeContext& ctx) override {
     ++seen_;
     if (seen_ == ctx.params().get<std::int64_t>("end_after")) ctx.end_run();
+    if (seen_ == 1 && !ctx.params().get<std::string>("first_file").empty())
+      std::ofstream(ctx.params().get<std::string>("first_file")) << ctx.in<std::int64_t>("in") << "\n";
     if (ctx.params().get<double>("sleep_ms") > 0)
       std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(ctx.params().get<double>("sleep_ms")));
     const std::int64_t v = ctx.in<std::int64_t>("in");
