@@ -105,11 +105,7 @@ void add_frame(const SourceFile& f, const YAML::Node& entry, FrameTree& tree, Di
       return;
     }
     if (entry["rpy"]) {
-      // Fixed-axis roll, pitch, yaw (radians), as in URDF: R = Rz(yaw) * Ry(pitch) * Rx(roll).
-      if (numbers(f, entry["rpy"], 3, "rpy", v, sink))
-        T.linear() = (Eigen::AngleAxisd(v[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(v[1], Eigen::Vector3d::UnitY()) *
-                      Eigen::AngleAxisd(v[0], Eigen::Vector3d::UnitX()))
-                         .toRotationMatrix();
+      if (numbers(f, entry["rpy"], 3, "rpy", v, sink)) T.linear() = rotation_from_rpy(v[0], v[1], v[2]);
       else ok = false;
     }
     if (entry["quaternion"]) {

@@ -11,6 +11,22 @@
 
 namespace graspflow {
 
+// Fixed-axis roll, pitch, yaw (radians), as in URDF: R = Rz(yaw) * Ry(pitch) * Rx(roll).
+inline Eigen::Matrix3d rotation_from_rpy(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+// The pose "x y z (m), roll pitch yaw (deg)" that node parameters spell as six numbers.
+inline Eigen::Isometry3d pose_from_xyz_rpy_deg(const std::vector<double>& v) {
+  constexpr double deg = 3.14159265358979323846 / 180.0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(v.at(0), v.at(1), v.at(2));
+  T.linear() = rotation_from_rpy(v.at(3) * deg, v.at(4) * deg, v.at(5) * deg);
+  return T;
+}
+
 class FrameError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -106,6 +106,16 @@ bool is_rotation(const cv::Mat& R) {
   return cv::norm(R * R.t(), cv::Mat::eye(3, 3, CV_64F)) < 1e-3 && cv::determinant(R) > 0;
 }
 
+// An OpenCV FileStorage file opened for reading; `what` ("calibration file") names it in errors.
+void open_storage(cv::FileStorage& fs, const std::string& path, const std::string& what) {
+  try {
+    fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": not a " + what + " (" + e.err + ")");
+  }
+  if (!fs.isOpened()) throw std::runtime_error(path + ": not a " + what + " (OpenCV FileStorage YAML)");
+}
+
 }  // namespace
 
 void write_opencv_yaml(const CameraCalibration& c, const std::string& path) {
@@ -182,12 +192,7 @@ CameraCalibration read_calibration(const std::string& path) {
     return c;
   }
   cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": not a calibration file (" + e.err + ")");
-  }
-  if (!fs.isOpened()) throw std::runtime_error(path + ": not a calibration file");
+  open_storage(fs, path, "calibration file");
   c.K = fs_matrix(fs, "camera_matrix", path);
   c.dist = fs_matrix(fs, "distortion_coefficients", path);
   if (c.K.rows != 3 || c.K.cols != 3) throw std::runtime_error(path + ": 'camera_matrix' (3x3) is missing");
@@ -206,13 +211,7 @@ CameraCalibration read_calibration(const std::string& path) {
 }
 
 CameraModel to_camera_model(const CameraCalibration& c) {
-  CameraModel m;
-  m.width = c.image_size.width;
-  m.height = c.image_size.height;
-  m.fx = c.K.at<double>(0, 0);
-  m.fy = c.K.at<double>(1, 1);
-  m.cx = c.K.at<double>(0, 2);
-  m.cy = c.K.at<double>(1, 2);
+  CameraModel m = rectified_camera_model(c.K, c.image_size);  // K is P's first three columns
   m.distortion.assign(c.dist.begin<double>(), c.dist.end<double>());
   return m;
 }
@@ -231,12 +230,7 @@ CameraModel rectified_camera_model(const cv::Mat& P, cv::Size size) {
 StereoCalibration read_stereo_calibration(const std::string& path) {
   if (!fs::is_regular_file(path)) throw std::runtime_error(path + ": no such stereo calibration file");
   cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": not a stereo calibration file (" + e.err + ")");
-  }
-  if (!fs.isOpened()) throw std::runtime_error(path + ": not a stereo calibration file (OpenCV FileStorage YAML)");
+  open_storage(fs, path, "stereo calibration file");
   StereoCalibration s;
   auto size_of = [&](const std::string& side) {
     const cv::Size size(fs_int(fs, "image_width_" + side, path), fs_int(fs, "image_height_" + side, path));

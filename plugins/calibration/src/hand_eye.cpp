@@ -67,50 +67,6 @@ Eigen::Isometry3d robot_side(const HandEyeView& v, HandEyeSetup s) {
   return s == HandEyeSetup::EyeInHand ? v.base_T_tool : v.base_T_tool.inverse();
 }
 
-// Scores a solution: Z (when `solve_z`) as the mean of the per-view estimates, their spread, and
-// the reprojection of every view's corners through cam_T_board = X^-1 A_i^-1 Z.
-void score(HandEyeSolution& s, const std::vector<HandEyeView>& views, HandEyeSetup setup, const cv::Mat& K, const cv::Mat& dist,
-           bool solve_z) {
-  std::vector<Eigen::Isometry3d> z;
-  for (const HandEyeView& v : views) z.push_back(robot_side(v, setup) * s.X * v.cam_T_board);
-  if (solve_z) s.Z = mean(z);
-  double t2 = 0, r2 = 0, e2 = 0;
-  std::size_t corners = 0;
-  for (std::size_t i = 0; i < views.size(); ++i) {
-    const Eigen::Isometry3d d = s.Z.inverse() * z[i];
-    t2 += d.translation().squaredNorm();
-    r2 += std::pow(rotation_deg(d.linear()), 2);
-    const Eigen::Isometry3d predicted = s.X.inverse() * robot_side(views[i], setup).inverse() * s.Z;
-    cv::Mat rvec;
-    cv::Rodrigues(cv_rotation(predicted), rvec);
-    std::vector<cv::Point2f> px;
-    cv::projectPoints(views[i].object, rvec, cv_translation(predicted), K, dist, px);
-    for (std::size_t j = 0; j < px.size(); ++j) {
-      const cv::Point2f e = px[j] - views[i].corners[j];
-      e2 += e.x * e.x + e.y * e.y;
-    }
-    corners += px.size();
-  }
-  const double n = static_cast<double>(views.size());
-  s.spread_mm = std::sqrt(t2 / n) * 1000.0;
-  s.spread_deg = std::sqrt(r2 / n);
-  s.reprojection_rms = std::sqrt(e2 / static_cast<double>(corners));
-  s.ok = std::isfinite(s.reprojection_rms) && s.X.matrix().allFinite() && s.Z.matrix().allFinite();
-  if (!s.ok) s.error = "no finite solution";
-}
-
-struct Method {
-  const char* name;
-  bool robot_world;
-  int flag;
-};
-const Method kMethods[] = {
-    {"tsai", false, cv::CALIB_HAND_EYE_TSAI},          {"park", false, cv::CALIB_HAND_EYE_PARK},
-    {"horaud", false, cv::CALIB_HAND_EYE_HORAUD},      {"andreff", false, cv::CALIB_HAND_EYE_ANDREFF},
-    {"daniilidis", false, cv::CALIB_HAND_EYE_DANIILIDIS}, {"shah", true, cv::CALIB_ROBOT_WORLD_HAND_EYE_SHAH},
-    {"li", true, cv::CALIB_ROBOT_WORLD_HAND_EYE_LI},
-};
-
 // All corners' reprojection residuals (px) through cam_T_board_i = X^-1 A_i^-1 Z.
 Eigen::VectorXd residuals(const std::vector<HandEyeView>& views, HandEyeSetup setup, const cv::Mat& K, const cv::Mat& dist,
                           const Eigen::Isometry3d& X, const Eigen::Isometry3d& Z) {
@@ -131,6 +87,40 @@ Eigen::VectorXd residuals(const std::vector<HandEyeView>& views, HandEyeSetup se
   }
   return r;
 }
+
+// Scores a solution: Z (when `solve_z`) as the mean of the per-view estimates, their spread, and
+// the reprojection of every view's corners through cam_T_board = X^-1 A_i^-1 Z.
+void score(HandEyeSolution& s, const std::vector<HandEyeView>& views, HandEyeSetup setup, const cv::Mat& K, const cv::Mat& dist,
+           bool solve_z) {
+  std::vector<Eigen::Isometry3d> z;
+  for (const HandEyeView& v : views) z.push_back(robot_side(v, setup) * s.X * v.cam_T_board);
+  if (solve_z) s.Z = mean(z);
+  double t2 = 0, r2 = 0;
+  for (const Eigen::Isometry3d& zi : z) {
+    const Eigen::Isometry3d d = s.Z.inverse() * zi;
+    t2 += d.translation().squaredNorm();
+    r2 += std::pow(rotation_deg(d.linear()), 2);
+  }
+  const double n = static_cast<double>(views.size());
+  s.spread_mm = std::sqrt(t2 / n) * 1000.0;
+  s.spread_deg = std::sqrt(r2 / n);
+  const Eigen::VectorXd e = residuals(views, setup, K, dist, s.X, s.Z);  // x and y of every corner
+  s.reprojection_rms = std::sqrt(e.squaredNorm() / (static_cast<double>(e.size()) / 2));
+  s.ok = std::isfinite(s.reprojection_rms) && s.X.matrix().allFinite() && s.Z.matrix().allFinite();
+  if (!s.ok) s.error = "no finite solution";
+}
+
+struct Method {
+  const char* name;
+  bool robot_world;
+  int flag;
+};
+const Method kMethods[] = {
+    {"tsai", false, cv::CALIB_HAND_EYE_TSAI},          {"park", false, cv::CALIB_HAND_EYE_PARK},
+    {"horaud", false, cv::CALIB_HAND_EYE_HORAUD},      {"andreff", false, cv::CALIB_HAND_EYE_ANDREFF},
+    {"daniilidis", false, cv::CALIB_HAND_EYE_DANIILIDIS}, {"shah", true, cv::CALIB_ROBOT_WORLD_HAND_EYE_SHAH},
+    {"li", true, cv::CALIB_ROBOT_WORLD_HAND_EYE_LI},
+};
 
 // X, Z moved by a 12-vector: rotation vector and translation of each, applied on the right of
 // the rotation and added to the translation.
@@ -269,11 +259,16 @@ HandEyeResult solve_hand_eye(const std::vector<HandEyeView>& views, HandEyeSetup
     }
     r.solutions.push_back(s);
   }
+  // The solution with the lowest reprojection; -1 when none is ok.
+  auto lowest = [&r] {
+    int best = -1;
+    for (std::size_t i = 0; i < r.solutions.size(); ++i)
+      if (r.solutions[i].ok && (best < 0 || r.solutions[i].reprojection_rms < r.solutions[static_cast<std::size_t>(best)].reprojection_rms))
+        best = static_cast<int>(i);
+    return best;
+  };
   // "refined": the best closed-form solution polished on the reprojection error.
-  int seed = -1;
-  for (std::size_t i = 0; i < r.solutions.size(); ++i)
-    if (r.solutions[i].ok && (seed < 0 || r.solutions[i].reprojection_rms < r.solutions[static_cast<std::size_t>(seed)].reprojection_rms))
-      seed = static_cast<int>(i);
+  const int seed = lowest();
   if (seed >= 0 && (all || o.method == "refined")) {
     HandEyeSolution s = r.solutions[static_cast<std::size_t>(seed)];
     s.method = "refined";
@@ -281,9 +276,7 @@ HandEyeResult solve_hand_eye(const std::vector<HandEyeView>& views, HandEyeSetup
     score(s, views, setup, K, dist, false);
     r.solutions.push_back(s);
   }
-  for (std::size_t i = 0; i < r.solutions.size(); ++i)
-    if (r.solutions[i].ok && (r.best < 0 || r.solutions[i].reprojection_rms < r.solutions[static_cast<std::size_t>(r.best)].reprojection_rms))
-      r.best = static_cast<int>(i);
+  r.best = lowest();
   if (r.best < 0) throw std::runtime_error("no hand-eye method gave a solution (" + r.solutions.front().error + ")");
   return r;
 }

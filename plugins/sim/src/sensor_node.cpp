@@ -6,6 +6,7 @@
 
 #include "calibration_file.hpp"
 #include "graspflow/did_you_mean.hpp"
+#include "graspflow/frames.hpp"
 
 namespace graspflow::sim {
 
@@ -76,14 +77,7 @@ void SensorNode::start_sensor(NodeContext& ctx, int render_w, int render_h) {
     }
     if (fovy_deg_ <= 0) fovy_deg_ = world_->camera_fovy_deg(camera_);
   }
-  const auto off = p.get<std::vector<double>>("offset");  // 6 values: checked by the loader
-  const double deg = M_PI / 180.0;
-  offset_ = Eigen::Isometry3d::Identity();
-  offset_.translation() = Eigen::Vector3d(off[0], off[1], off[2]);
-  offset_.linear() = (Eigen::AngleAxisd(off[5] * deg, Eigen::Vector3d::UnitZ()) *
-                      Eigen::AngleAxisd(off[4] * deg, Eigen::Vector3d::UnitY()) *
-                      Eigen::AngleAxisd(off[3] * deg, Eigen::Vector3d::UnitX()))
-                         .toRotationMatrix();
+  offset_ = pose_from_xyz_rpy_deg(p.get<std::vector<double>>("offset"));  // 6 values: checked by the loader
 
   width_ = int(p.get<std::int64_t>("width"));
   height_ = int(p.get<std::int64_t>("height"));

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "calibration_file.hpp"
+#include "graspflow/frames.hpp"
 #include "graspflow/types/ground_truth.hpp"
 #include "graspflow/types/image.hpp"
 
@@ -16,15 +17,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-Eigen::Isometry3d pose_of(const std::vector<double>& v) {  // x y z (m), roll pitch yaw (deg, fixed XYZ)
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-  T.linear() = (Eigen::AngleAxisd(v[5] * kDeg, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(v[4] * kDeg, Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(v[3] * kDeg, Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  return T;
-}
 
 }  // namespace
 
@@ -39,8 +31,9 @@ Contract HandEyeCapture::describe() {
   c.param<std::string>("board", "8x5", "inner corners across x down").check<std::string>(
       [](const std::string& s) {
         try {
-          const cv::Size g = Board::parse_grid(s);
-          return g.width % 2 != g.height % 2;
+          Board b;
+          b.grid = Board::parse_grid(s);
+          return b.orientation_is_unique();
         } catch (const std::exception&) {
           return false;
         }
@@ -167,7 +160,7 @@ void HandEyeCapture::process(NodeContext& ctx) {
     camera_frame_ = img.frame_id;
     const auto start = p.get<std::vector<double>>("start_pose");
     if (!start.empty()) {
-      move_to_pose(ctx, pose_of(start), ts);
+      move_to_pose(ctx, pose_from_xyz_rpy_deg(start), ts);
     } else {
       const std::optional<std::int64_t> now = arm_->now_ns();
       ready_at_ = now ? *now + static_cast<std::int64_t>(p.get<double>("settle") * 1e9) : ts;
@@ -202,7 +195,7 @@ void HandEyeCapture::process(NodeContext& ctx) {
       Eigen::Isometry3d g;
       const auto gv = p.get<std::vector<double>>("guess");
       if (!gv.empty()) {
-        g = pose_of(gv);
+        g = pose_from_xyz_rpy_deg(gv);
       } else {
         const std::string parent = setup_ == HandEyeSetup::EyeInHand ? p.get<std::string>("tool_frame") : p.get<std::string>("base_frame");
         const auto f = ctx.frames().find(parent, camera_frame_);
