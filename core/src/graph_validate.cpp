@@ -87,7 +87,10 @@ class Validator {
                                               did_you_mean(o.target, declared_names()));
     resolve_resource_references(*model, reg_, value_locs_, sink_);
     check_edges(raw_, *model, node_names_, options_.warn_all_outputs, sink_);
-    for (const auto& f : raw_.frames) add_frame(*f.file, f.node, model->frames, sink_);
+    for (const auto& f : raw_.frames) {
+      if (f.node.IsMap() && f.node["tf"]) tf_source(*f.file, f.node, *model);
+      else add_frame(*f.file, f.node, model->frames, sink_);
+    }
     if (raw_.max_in_flight_file) {
       ParamSpec spec = option_spec("max_in_flight", ParamType::Int, 1.0);
       ParamValue v;
@@ -117,6 +120,30 @@ class Validator {
   }
 
  private:
+  // `- {tf: RESOURCE}`: a resource that provides changing transforms (TransformSource).
+  void tf_source(const SourceFile& f, const YAML::Node& entry, GraphModel& model) {
+    if (!check_keys(f, entry, {"tf"}, "frame: ", sink_)) return;
+    const YAML::Node name = entry["tf"];
+    if (!name.IsScalar() || name.Scalar().empty()) {
+      sink_.error(loc_of(f, name), "frame 'tf' must name a resource that provides transforms (e.g. type ros_tf)");
+      return;
+    }
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < model.resources.size(); ++i) {
+      const ResourceModel& r = model.resources[i];
+      names.push_back(r.name);
+      if (r.name != name.Scalar()) continue;
+      if (r.provides != TypeId::of<TransformSource>()) {
+        sink_.error(loc_of(f, name), "frame 'tf': resource '" + r.name + "' (type '" + r.type + "') provides " +
+                                         r.provides.name() + ", not transforms (" + TypeId::of<TransformSource>().name() + ")");
+        return;
+      }
+      model.tf_sources.push_back(static_cast<int>(i));
+      return;
+    }
+    sink_.error(loc_of(f, name), "frame 'tf': unknown resource '" + name.Scalar() + "'" + did_you_mean(name.Scalar(), names));
+  }
+
   struct Override {
     std::string target, param, value_text;
     bool used = false;

@@ -52,6 +52,9 @@ struct NodeRt;
 struct ResourceTable {
   const GraphModel* graph = nullptr;
   std::vector<std::shared_ptr<void>> objects;
+  // The run's transform tree: the graph's static frames with its tf sources attached once they
+  // exist (so resources see only the static part while they are created).
+  FrameTree frames;
 
   // `refs` maps the owner's parameters to resource indices (the loader checked them).
   std::shared_ptr<void> get(const std::map<std::string, int>& refs, const std::string& owner, std::string_view param,
@@ -148,7 +151,7 @@ class TaskContext final : public NodeContext {
   const std::string& node_name() const override { return n_.m->name; }
   const std::string& graph_name() const override { return g_.name; }
   const Params& params() const override { return n_.m->params; }
-  const FrameTree& frames() const override { return g_.frames; }
+  const FrameTree& frames() const override { return resources_.frames; }
   bool has_resource(std::string_view param) const override { return n_.m->resource_refs.count(std::string(param)) != 0; }
   std::string resolve_path(const std::string& path) const override {
     boost::filesystem::path p(path);

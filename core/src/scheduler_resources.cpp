@@ -16,7 +16,7 @@ class ResourceCtx final : public ResourceContext {
   const std::string& resource_name() const override { return r_.name; }
   const std::string& graph_name() const override { return g_.name; }
   const Params& params() const override { return r_.params; }
-  const FrameTree& frames() const override { return g_.frames; }
+  const FrameTree& frames() const override { return table_.frames; }
   void log(LogLevel level, std::string_view message) override {
     TaskContext::log_line(r_.name, level, std::string(message), sink_, limiter_);
   }
@@ -61,6 +61,7 @@ std::string kind_of(const std::string& owner, LogLevel level, const std::string&
 bool create_resources(const GraphModel& g, ResourceTable& table, const TaskContext::LogSink* sink, LogLimiter* limiter,
                       std::string& error) {
   table.graph = &g;
+  table.frames = g.frames;
   table.objects.assign(g.resources.size(), nullptr);
   for (std::size_t i = 0; i < g.resources.size(); ++i) {
     const ResourceModel& r = g.resources[i];
@@ -81,10 +82,13 @@ bool create_resources(const GraphModel& g, ResourceTable& table, const TaskConte
       return false;
     }
   }
+  for (int i : g.tf_sources)
+    table.frames.attach(std::static_pointer_cast<const TransformSource>(table.objects[static_cast<std::size_t>(i)]));
   return true;
 }
 
 void destroy_resources(ResourceTable& table) {
+  table.frames = table.graph ? table.graph->frames : FrameTree();
   // Reverse creation order: a resource goes before those it named.
   for (auto it = table.objects.rbegin(); it != table.objects.rend(); ++it) it->reset();
 }

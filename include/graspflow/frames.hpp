@@ -1,9 +1,14 @@
-// Static transform tree declared in a graph (`frames:`) or read from calibration files.
+// Transform tree of a graph: static transforms declared in `frames:` or read from calibration
+// files, and optionally transforms that change over time (a robot's tf tree) from a resource
+// named in `frames:` as `- {tf: RESOURCE}` (the ros plugin's `ros_tf`).
 #pragma once
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -32,6 +37,20 @@ class FrameError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Transforms that change over time, looked up at a timestamp (ns, the packets' clock). Implemented
+// by resources; must be safe to call from several nodes at once.
+class TransformSource {
+ public:
+  static constexpr std::int64_t kLatest = std::numeric_limits<std::int64_t>::min();
+  virtual ~TransformSource() = default;
+  // target_T_source at time `at` (kLatest: the newest known); nullopt when not known (yet), or
+  // not at that time.
+  virtual std::optional<Eigen::Isometry3d> find(const std::string& target, const std::string& source,
+                                                std::int64_t at) const = 0;
+  // The frames it knows now (for error messages).
+  virtual std::vector<std::string> frames() const = 0;
+};
+
 // A forest of named frames; each child has one parent and the pose of the child in the parent
 // (parent_T_child: maps points in the child frame into the parent frame).
 class FrameTree {
@@ -47,6 +66,7 @@ class FrameTree {
     parents_[child] = {parent, parent_T_child};
   }
 
+  // A frame of the static part.
   bool has(const std::string& frame) const {
     if (parents_.count(frame)) return true;
     for (const auto& kv : parents_)
@@ -54,24 +74,43 @@ class FrameTree {
     return false;
   }
 
-  // target_T_source: maps points expressed in `source` into `target`.
-  std::optional<Eigen::Isometry3d> find(const std::string& target, const std::string& source) const {
-    const auto target_chain = to_root(target), source_chain = to_root(source);
-    if (target_chain.back().first != source_chain.back().first) return std::nullopt;
-    return target_chain.back().second.inverse() * source_chain.back().second;
+  // Adds a source of changing transforms (see TransformSource). Static transforms hang off its
+  // frames: a lookup that the static tree cannot answer joins the two static chains at their
+  // roots through the source, so `{parent: tool0, child: camera, file: hand_eye.yml}` works with
+  // tool0 coming from the robot's tf tree.
+  void attach(std::shared_ptr<const TransformSource> source) {
+    if (source) dynamic_.push_back(std::move(source));
   }
-  Eigen::Isometry3d lookup(const std::string& target, const std::string& source) const {
-    auto t = find(target, source);
+  bool has_dynamic() const { return !dynamic_.empty(); }
+
+  // target_T_source: maps points expressed in `source` into `target`, at time `at` for the
+  // attached sources (static transforms hold at every time).
+  std::optional<Eigen::Isometry3d> find(const std::string& target, const std::string& source,
+                                        std::int64_t at = TransformSource::kLatest) const {
+    const auto target_chain = to_root(target), source_chain = to_root(source);
+    const auto& [target_root, root_T_target] = target_chain.back();
+    const auto& [source_root, root_T_source] = source_chain.back();
+    if (target_root == source_root) return root_T_target.inverse() * root_T_source;
+    for (const auto& d : dynamic_)
+      if (auto roots = d->find(target_root, source_root, at)) return root_T_target.inverse() * *roots * root_T_source;
+    return std::nullopt;
+  }
+  Eigen::Isometry3d lookup(const std::string& target, const std::string& source,
+                           std::int64_t at = TransformSource::kLatest) const {
+    auto t = find(target, source, at);
     if (!t) throw FrameError("no transform between frames '" + target + "' and '" + source + "'");
     return *t;
   }
 
+  // Every frame named, static and (as known now) dynamic.
   std::vector<std::string> frames() const {
     std::vector<std::string> out;
     for (const auto& kv : parents_) {
       out.push_back(kv.first);
       out.push_back(kv.second.parent);
     }
+    for (const auto& d : dynamic_)
+      for (auto& f : d->frames()) out.push_back(std::move(f));
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
@@ -95,6 +134,7 @@ class FrameTree {
     return chain;
   }
   std::map<std::string, Link> parents_;
+  std::vector<std::shared_ptr<const TransformSource>> dynamic_;
 };
 
 }  // namespace graspflow

@@ -131,7 +131,8 @@ struct GraphModel {
   std::vector<ResourceModel> resources;  // in creation order: each after the ones it names
   std::vector<NodeModel> nodes;
   std::vector<EdgeModel> edges;
-  FrameTree frames;
+  FrameTree frames;         // the static part; a run attaches tf_sources to its copy
+  std::vector<int> tf_sources;  // `frames: - {tf: RESOURCE}`: indices into resources (TransformSource)
   int max_in_flight = 4;
   std::vector<int> topo_order;  // forward edges only
 };

@@ -138,5 +138,46 @@ TEST(Frames, ErrorsInSeveralEntriesAreAllReported) {
                  }));
 }
 
+// `- {tf: RESOURCE}`: a resource's changing transforms join the static chains at their roots, and
+// nodes look them up at the packet's timestamp.
+TEST(Frames, TfSourceIsLookedUpAtThePacketTimestamp) {
+  // tool moves along world x at 1e-9 m per ns: counter timestamps 0, 1e6, 2e6 ns -> x 0, 1, 2 mm.
+  const auto g = load_text(
+      "resources: {tf: {type: moving_tf, params: {parent: world, child: tool, speed: 1.0e-9}}}\n"
+      "nodes: {src: {type: counter, params: {count: 3}}, probe: {type: frame_probe, params: {target: world, source: camera}}}\n"
+      "edges: [src.value -> probe.in]\n"
+      "frames:\n"
+      "  - {tf: tf}\n"
+      "  - {parent: tool, child: camera, translation: [0, 0.5, 0]}\n");
+  ASSERT_TRUE(g.ok()) << all_diagnostics(g);
+  ASSERT_EQ(g.model->tf_sources.size(), 1u);
+  // The static part alone cannot answer: the graph model holds no dynamic source.
+  EXPECT_FALSE(g.model->frames.find("world", "camera").has_value());
+  const RunResult r = run_graph(*g.model);
+  ASSERT_TRUE(r.ok) << r.error;
+  const auto& x = r.report.metrics.at("probe_x");
+  EXPECT_EQ(x.count, 3);
+  EXPECT_NEAR(x.min, 0.0, 1e-12);
+  EXPECT_NEAR(x.max, 0.002, 1e-12);
+  EXPECT_NEAR(x.mean, 0.001, 1e-12);
+  EXPECT_NEAR(r.report.metrics.at("probe_y").mean, 0.5, 1e-12);
+}
+
+TEST(Frames, TfEntryMustNameAResourceThatProvidesTransforms) {
+  const auto g = load_text(
+      "resources: {tf: {type: moving_tf}, box: {type: store}}\n"
+      "nodes: {src: {type: counter}, sink: {type: record}}\nedges: [src.value -> sink.in]\nframes:\n"
+      "  - {tf: tff}\n"
+      "  - {tf: box}\n"
+      "  - {tf: tf, parent: a}\n");
+  std::vector<std::string> got;
+  for (const auto& d : g.diagnostics) got.push_back(d.str());
+  ASSERT_EQ(got.size(), 3u) << all_diagnostics(g);
+  EXPECT_EQ(got[0], "test.yaml:5:10: error: frame 'tf': unknown resource 'tff' (did you mean 'tf'?)");
+  EXPECT_EQ(got[1].rfind("test.yaml:6:10: error: frame 'tf': resource 'box' (type 'store') provides ", 0), 0u) << got[1];
+  EXPECT_NE(got[1].find("not transforms (graspflow::TransformSource)"), std::string::npos) << got[1];
+  EXPECT_EQ(got[2].rfind("test.yaml:7:14: error: frame: unknown key 'parent'", 0), 0u) << got[2];
+}
+
 }  // namespace
 }  // namespace graspflow::test

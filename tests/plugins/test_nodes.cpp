@@ -351,6 +351,62 @@ class WrongType : public gf::Node {
   void process(gf::NodeContext& ctx) override { ctx.emit<double>("out", 1.5); }
 };
 
+// A transform that moves with time: `child` at x = speed * t (t in ns) in `parent`, as a tf
+// tree's robot link would; `latest` is t = 1000.
+class MovingTransform final : public gf::TransformSource {
+ public:
+  MovingTransform(std::string parent, std::string child, double speed)
+      : parent_(std::move(parent)), child_(std::move(child)), speed_(speed) {}
+  std::optional<Eigen::Isometry3d> find(const std::string& target, const std::string& source,
+                                        std::int64_t at) const override {
+    const double t = at == kLatest ? 1000.0 : static_cast<double>(at);
+    Eigen::Isometry3d parent_T_child = Eigen::Isometry3d::Identity();
+    parent_T_child.translation().x() = speed_ * t;
+    if (target == parent_ && source == child_) return parent_T_child;
+    if (target == child_ && source == parent_) return parent_T_child.inverse();
+    return std::nullopt;
+  }
+  std::vector<std::string> frames() const override { return {parent_, child_}; }
+
+ private:
+  std::string parent_, child_;
+  double speed_;
+};
+
+struct MovingTransformResource {
+  static gf::Contract describe() {
+    gf::Contract c("test resource: a transform parent -> child moving along x with time");
+    c.provides<gf::TransformSource>();
+    c.param<std::string>("parent", "world", "parent frame");
+    c.param<std::string>("child", "tool", "moving child frame");
+    c.param<double>("speed", 1.0, "metres per ns of timestamp");
+    return c;
+  }
+  static std::shared_ptr<gf::TransformSource> create(gf::ResourceContext& ctx) {
+    return std::make_shared<MovingTransform>(ctx.params().get<std::string>("parent"), ctx.params().get<std::string>("child"),
+                                             ctx.params().get<double>("speed"));
+  }
+};
+
+// Records where the origin of `source` is in `target` at each timestamp (x, y, z metrics).
+class FrameProbe : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test sink: looks a transform up at the packet's timestamp");
+    c.input<std::int64_t>("in", "any value (its timestamp is used)");
+    c.param<std::string>("target", "world", "target frame");
+    c.param<std::string>("source", "camera", "source frame");
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    const auto& p = ctx.params();
+    const Eigen::Vector3d o = ctx.frames().lookup(p.get<std::string>("target"), p.get<std::string>("source"),
+                                                  ctx.timestamp()).translation();
+    ctx.record("probe_x", o.x());
+    ctx.record("probe_y", o.y());
+  }
+};
+
 }  // namespace
 
 GRASPFLOW_PLUGIN("test_nodes", "1.0.0", GRASPFLOW_NODE(Counter, "counter"), GRASPFLOW_NODE(Passthrough, "passthrough"),
@@ -359,4 +415,5 @@ GRASPFLOW_PLUGIN("test_nodes", "1.0.0", GRASPFLOW_NODE(Counter, "counter"), GRAS
                  GRASPFLOW_NODE(Configurable, "configurable"), GRASPFLOW_NODE(ImageSource, "image_source"),
                  GRASPFLOW_NODE(ImageSink, "image_sink"), GRASPFLOW_NODE(WrongType, "wrong_type"),
                  GRASPFLOW_NODE(Maybe, "maybe"), GRASPFLOW_NODE(StoreUser, "store_user"), GRASPFLOW_NODE(Chatter, "chatter"),
-                 GRASPFLOW_RESOURCE(StoreResource, "store"), GRASPFLOW_RESOURCE(OtherResource, "other"))
+                 GRASPFLOW_NODE(FrameProbe, "frame_probe"), GRASPFLOW_RESOURCE(StoreResource, "store"),
+                 GRASPFLOW_RESOURCE(OtherResource, "other"), GRASPFLOW_RESOURCE(MovingTransformResource, "moving_tf"))

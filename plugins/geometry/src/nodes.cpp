@@ -97,7 +97,7 @@ class PixelToWorld : public gf::Node {
     if (d.camera && d.camera->valid()) K = *d.camera;
     else if (fallback_K_) K = *fallback_K_;
     else throw std::invalid_argument("input 'depth' has no CameraModel: set parameter 'camera' to [fx, fy, cx, cy]");
-    const auto T = ctx.frames().find(target_frame_, cam_frame);
+    const auto T = ctx.frames().find(target_frame_, cam_frame, ctx.timestamp());
     if (!T) {
       std::string known;
       for (const auto& f : ctx.frames().frames()) known += (known.empty() ? "" : ", ") + f;
