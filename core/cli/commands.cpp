@@ -35,10 +35,15 @@ bool load_plugins(const Common& common, PluginRegistry& registry) {
 }
 
 // Prints diagnostics; true when the graph loaded.
+// `process`: the part of a graph across processes to load (--process); `check_processes`: check
+// that its crossing edges can travel when loading it whole (validate).
 bool load(const Common& common, const std::string& path, const PluginRegistry& registry,
-          const std::vector<std::string>& overrides, LoadedGraph& out) {
+          const std::vector<std::string>& overrides, LoadedGraph& out, const std::string& process = {},
+          bool check_processes = false) {
   LoadOptions opt;
   opt.overrides = overrides;
+  opt.process = process;
+  opt.check_processes = check_processes;
   opt.warn_all_outputs = common.all_warnings;
   out = load_graph_file(path, registry, opt);
   for (const auto& d : out.diagnostics) std::cerr << d.str() << "\n";
@@ -56,7 +61,7 @@ int cmd_run(const Common& common, const RunArgs& args) {
   PluginRegistry registry;
   if (!load_plugins(common, registry)) return kFailed;
   LoadedGraph g;
-  if (!load(common, args.graph, registry, args.overrides, g)) return kInvalid;
+  if (!load(common, args.graph, registry, args.overrides, g, args.process)) return kInvalid;
 
   RunOptions opt;
   opt.threads = args.threads;
@@ -107,7 +112,7 @@ int cmd_validate(const Common& common, const std::vector<std::string>& graphs, c
   bool all_ok = true;
   for (const auto& path : graphs) {
     LoadedGraph g;
-    const bool ok = load(common, path, registry, overrides, g);
+    const bool ok = load(common, path, registry, overrides, g, {}, true);
     all_ok &= ok;
     if (ok)
       std::cout << path << ": ok (" << g.model->nodes.size() << " nodes, " << g.model->edges.size() << " edges"

@@ -23,6 +23,7 @@ struct RunArgs {
   int opencv_threads = 0;  // --opencv-threads: cv::setNumThreads for the run (0: leave it)
   bool stats = false, quiet = false;
   std::string report;
+  std::string process;  // --process: run the nodes labelled `process: NAME` (graphs across processes)
 };
 
 int cmd_run(const Common& common, const RunArgs& args);

@@ -72,6 +72,10 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--opencv-threads", run.opencv_threads, "OpenCV's own worker threads (cv::setNumThreads; default: as it is)")
       ->check(CLI::PositiveNumber);
   run_cmd->add_flag("--stats", run.stats, "Print per-node, per-edge and named-metric statistics");
+  run_cmd->add_option("--process", run.process,
+                      "Run only the nodes labelled `process: NAME` (unlabelled: main); edges to the other processes "
+                      "travel as ROS topics")
+      ->type_name("NAME");
   run_cmd->add_option("--report", run.report, "Write the run report as JSON to FILE")->type_name("FILE");
   run_cmd->add_flag("-q,--quiet", run.quiet, "No progress line");
 

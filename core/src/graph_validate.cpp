@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "frames_parse.hpp"
+#include "graph_split.hpp"
 #include "graph_validate.hpp"
 #include "param_parse.hpp"
 
@@ -22,7 +23,7 @@ using namespace detail;
 namespace {
 namespace fs = boost::filesystem;
 
-const std::vector<std::string> kNodeKeys = {"type", "params", "on_error", "sync"};
+const std::vector<std::string> kNodeKeys = {"type", "params", "on_error", "sync", "process"};
 const std::vector<std::string> kResourceKeys = {"type", "params"};
 const std::string kCommandLine = "<command line>";
 
@@ -115,6 +116,10 @@ class Validator {
       const bool at_key = raw_.nodes_key.IsDefined() && !raw_.files.empty();
       sink_.error(at_key ? loc_of(*raw_.files.front(), raw_.nodes_key) : SourceLoc{model->file, 0, 0},
                   "graph '" + model->name + "' has no nodes");
+    }
+    if (!sink_.failed() && (!options_.process.empty() || options_.check_processes)) {
+      if (check_crossings(*model, reg_, options_.transport, sink_) && !options_.process.empty())
+        return split_for_process(*model, options_.process, reg_, options_.transport, sink_);
     }
     return model;
   }
@@ -299,6 +304,13 @@ class Validator {
     value_locs_[rn.name] = std::move(o.value_locs);
     parse_on_error(f, field(rn.body, "on_error", kNodeKeys), who, nm, sink_);
     parse_sync(f, field(rn.body, "sync", kNodeKeys), who, nm, sink_);
+    if (const YAML::Node proc = field(rn.body, "process", kNodeKeys)) {
+      if (proc.IsScalar() && !proc.Scalar().empty() && proc.Scalar().find_first_of(" /:.") == std::string::npos)
+        nm.process = proc.Scalar();
+      else
+        sink_.error(loc_of(f, proc), who + "'process' must be a process name (no spaces, '/', ':' or '.'), got " +
+                                         shown_value(proc));
+    }
   }
 
   // ------------------------------------------------------------ parameters

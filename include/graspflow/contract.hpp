@@ -26,6 +26,12 @@ struct PortSpec {
 
 enum class OnError { Stop, Skip };
 
+// Nodes that carry an edge between two processes of one graph (`process:` labels): a sender
+// (one input, a sink) and a receiver (one output, a source) for one type over one transport.
+// The loader puts them in place of each edge that crosses processes; both must declare the
+// string `topic`, the int `queue` and the string `policy` (block | latest) parameters.
+enum class BridgeRole { None, Send, Receive };
+
 class Contract {
  public:
   explicit Contract(std::string doc = {}) : doc_(std::move(doc)) {}
@@ -104,6 +110,15 @@ class Contract {
     return *this;
   }
 
+  // Marks the node type as a cross-process bridge (see BridgeRole).
+  Contract& bridge(BridgeRole role, std::string transport) {
+    bridge_role_ = role;
+    bridge_transport_ = std::move(transport);
+    return *this;
+  }
+  BridgeRole bridge_role() const { return bridge_role_; }
+  const std::string& bridge_transport() const { return bridge_transport_; }
+
   const std::string& doc() const { return doc_; }
   const std::vector<PortSpec>& inputs() const { return inputs_; }
   const std::vector<PortSpec>& outputs() const { return outputs_; }
@@ -133,6 +148,8 @@ class Contract {
   std::vector<ParamSpec> params_;
   OnError on_error_ = OnError::Stop;
   TypeId provides_;
+  BridgeRole bridge_role_ = BridgeRole::None;
+  std::string bridge_transport_;
 };
 
 }  // namespace graspflow

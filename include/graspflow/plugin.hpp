@@ -18,7 +18,7 @@
 
 // Bump whenever a public header changes in a way that breaks binary compatibility
 // (layout of Packet, Contract, NodeContext, PluginInfo...).
-#define GRASPFLOW_ABI_VERSION 3
+#define GRASPFLOW_ABI_VERSION 4
 
 namespace graspflow {
 

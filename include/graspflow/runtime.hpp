@@ -107,6 +107,7 @@ struct NodeModel {
   std::string name, type;
   SourceLoc loc;
   std::string base_dir;  // directory of the file that declared the node (relative paths)
+  std::string process;   // `process: NAME`; "" = the default process, "main"
   const PluginRegistry::Entry* entry = nullptr;
   Params params;
   OnError on_error = OnError::Stop;
@@ -146,6 +147,14 @@ struct LoadOptions {
   std::map<std::string, ResourceObject> resources;
   // Warn about every unconnected output, not only those declared primary (`-W`).
   bool warn_all_outputs = false;
+  // Graphs across processes (`process:` labels on nodes): the part to load, every edge that
+  // crosses into or out of it replaced by a bridge node of `transport` ("" = the whole graph in
+  // one process, labels ignored).
+  std::string process;
+  std::string transport = "ros";
+  // Check every crossing edge of a labelled graph can travel, also when loading it whole
+  // (`graspflow validate`).
+  bool check_processes = false;
 };
 
 struct LoadedGraph {

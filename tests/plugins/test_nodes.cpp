@@ -407,6 +407,25 @@ class FrameProbe : public gf::Node {
   }
 };
 
+// Bridge contracts for the loader's split tests (transport "test"): they carry nothing.
+template <gf::BridgeRole Role>
+class IntBridge : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test: an int64 bridge (loader tests only)");
+    if (Role == gf::BridgeRole::Send) c.input<std::int64_t>("in", "value");
+    else c.output<std::int64_t>("out", "value");
+    c.bridge(Role, "test");
+    c.param<std::string>("topic", "", "topic");
+    c.param<std::int64_t>("queue", 4, "depth");
+    c.param<std::string>("policy", "block", "block or latest");
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    if (Role == gf::BridgeRole::Receive) ctx.close();
+  }
+};
+
 }  // namespace
 
 GRASPFLOW_PLUGIN("test_nodes", "1.0.0", GRASPFLOW_NODE(Counter, "counter"), GRASPFLOW_NODE(Passthrough, "passthrough"),
@@ -415,5 +434,7 @@ GRASPFLOW_PLUGIN("test_nodes", "1.0.0", GRASPFLOW_NODE(Counter, "counter"), GRAS
                  GRASPFLOW_NODE(Configurable, "configurable"), GRASPFLOW_NODE(ImageSource, "image_source"),
                  GRASPFLOW_NODE(ImageSink, "image_sink"), GRASPFLOW_NODE(WrongType, "wrong_type"),
                  GRASPFLOW_NODE(Maybe, "maybe"), GRASPFLOW_NODE(StoreUser, "store_user"), GRASPFLOW_NODE(Chatter, "chatter"),
-                 GRASPFLOW_NODE(FrameProbe, "frame_probe"), GRASPFLOW_RESOURCE(StoreResource, "store"),
+                 GRASPFLOW_NODE(FrameProbe, "frame_probe"),
+                 GRASPFLOW_NODE(IntBridge<gf::BridgeRole::Send>, "test_send_int"),
+                 GRASPFLOW_NODE(IntBridge<gf::BridgeRole::Receive>, "test_receive_int"), GRASPFLOW_RESOURCE(StoreResource, "store"),
                  GRASPFLOW_RESOURCE(OtherResource, "other"), GRASPFLOW_RESOURCE(MovingTransformResource, "moving_tf"))

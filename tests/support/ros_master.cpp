@@ -9,13 +9,14 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <thread>
 
-namespace graspflow::bench {
+namespace graspflow::test_support {
 
 namespace {
 
@@ -25,19 +26,6 @@ sockaddr_in loopback(int port) {
   a.sin_port = htons(static_cast<std::uint16_t>(port));
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   return a;
-}
-
-// A port the kernel just handed out on 127.0.0.1 (free unless someone takes it right now).
-int free_port() {
-  const int s = socket(AF_INET, SOCK_STREAM, 0);
-  if (s < 0) return -1;
-  sockaddr_in a = loopback(0);
-  socklen_t len = sizeof a;
-  int port = -1;
-  if (bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 && getsockname(s, reinterpret_cast<sockaddr*>(&a), &len) == 0)
-    port = ntohs(a.sin_port);
-  close(s);
-  return port;
 }
 
 bool accepts(int port) {
@@ -51,23 +39,39 @@ bool accepts(int port) {
 
 }  // namespace
 
+// A port the kernel just handed out on 127.0.0.1 (free unless someone takes it right now).
+int free_loopback_port() {
+  const int s = socket(AF_INET, SOCK_STREAM, 0);
+  if (s < 0) return -1;
+  sockaddr_in a = loopback(0);
+  socklen_t len = sizeof a;
+  int port = -1;
+  if (bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 && getsockname(s, reinterpret_cast<sockaddr*>(&a), &len) == 0)
+    port = ntohs(a.sin_port);
+  close(s);
+  return port;
+}
+
 bool RosMaster::start(std::string& why) {
-  const int port = free_port();
+  stop();
+  const int port = free_loopback_port();
   if (port <= 0) {
     why = "no free loopback port";
     return false;
   }
-  std::string tmpl = (std::filesystem::temp_directory_path() / "graph_bench_ros.XXXXXX").string();
+  std::string tmpl = (std::filesystem::temp_directory_path() / "graspflow_ros.XXXXXX").string();
   if (!mkdtemp(tmpl.data())) {
     why = "cannot create a temporary ROS_HOME";
     return false;
   }
   home_ = tmpl;
+  port_ = port;
   uri_ = "http://127.0.0.1:" + std::to_string(port) + "/";
-  // The master and this process's roscpp both read these; only loopback is used.
+  // The master, this process's roscpp and every peer started later read these; only loopback
+  // is used, whatever the machine's hostname resolves to.
   setenv("ROS_MASTER_URI", uri_.c_str(), 1);
   setenv("ROS_IP", "127.0.0.1", 1);
-  unsetenv("ROS_HOSTNAME");
+  setenv("ROS_HOSTNAME", "127.0.0.1", 1);
   setenv("ROS_HOME", home_.c_str(), 1);
   setenv("ROS_LOG_DIR", home_.c_str(), 1);
   const std::string port_s = std::to_string(port);
@@ -102,7 +106,7 @@ bool RosMaster::start(std::string& why) {
       return false;
     }
     if (accepts(port)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   why = "rosmaster did not open port " + port_s + " within 20 s";
   stop();
@@ -129,6 +133,7 @@ void RosMaster::stop() {
     std::filesystem::remove_all(home_, ec);
     home_.clear();
   }
+  port_ = 0;
 }
 
-}  // namespace graspflow::bench
+}  // namespace graspflow::test_support
