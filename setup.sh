@@ -23,6 +23,10 @@ PACKAGES=(
   opencv-doc
   # graph_bench's second baseline, the pipeline as ROS 1 nodelets (71 small packages, ~5 MB)
   libroscpp-dev libnodeletlib-dev python3-rosmaster
+  # the ros plugin (ROS 1 topics, tf2, rosbag, graphs across processes) and its test peers
+  # (rostopic, rosbag, roslaunch's roscore)
+  librosbag-dev libcv-bridge-dev libimage-transport-dev libtf2-ros-dev libsensor-msgs-dev libgeometry-msgs-dev
+  libstd-srvs-dev python3-gencpp python3-genmsg ros-message-generation python3-rostopic python3-rosbag python3-roslaunch
 )
 JOBS=${JOBS:-$(nproc)}
 BUILD_DIR=${BUILD_DIR:-build}

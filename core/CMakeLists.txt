@@ -6,6 +6,7 @@ add_library(graspflow_core SHARED
   src/graph_validate.cpp
   src/graph_edges.cpp
   src/graph_split.cpp
+  src/graph_record.cpp
   src/graph_resources.cpp
   src/plugin_registry.cpp
   src/scheduler.cpp

@@ -38,11 +38,16 @@ bool load_plugins(const Common& common, PluginRegistry& registry) {
 // `process`: the part of a graph across processes to load (--process); `check_processes`: check
 // that its crossing edges can travel when loading it whole (validate).
 bool load(const Common& common, const std::string& path, const PluginRegistry& registry,
-          const std::vector<std::string>& overrides, LoadedGraph& out, const std::string& process = {},
+          const std::vector<std::string>& overrides, LoadedGraph& out, const RunArgs* run = nullptr,
           bool check_processes = false) {
   LoadOptions opt;
   opt.overrides = overrides;
-  opt.process = process;
+  if (run) {
+    opt.process = run->process;
+    opt.record_bag = run->record;
+    opt.record_ports = run->record_ports;
+    opt.replay_bag = run->replay;
+  }
   opt.check_processes = check_processes;
   opt.warn_all_outputs = common.all_warnings;
   out = load_graph_file(path, registry, opt);
@@ -61,7 +66,11 @@ int cmd_run(const Common& common, const RunArgs& args) {
   PluginRegistry registry;
   if (!load_plugins(common, registry)) return kFailed;
   LoadedGraph g;
-  if (!load(common, args.graph, registry, args.overrides, g, args.process)) return kInvalid;
+  if (!args.record_ports.empty() && args.record.empty()) {
+    std::cerr << "graspflow: error: --record-port needs --record FILE.bag\n";
+    return kUsage;
+  }
+  if (!load(common, args.graph, registry, args.overrides, g, &args)) return kInvalid;
 
   RunOptions opt;
   opt.threads = args.threads;
@@ -112,7 +121,7 @@ int cmd_validate(const Common& common, const std::vector<std::string>& graphs, c
   bool all_ok = true;
   for (const auto& path : graphs) {
     LoadedGraph g;
-    const bool ok = load(common, path, registry, overrides, g, {}, true);
+    const bool ok = load(common, path, registry, overrides, g, nullptr, true);
     all_ok &= ok;
     if (ok)
       std::cout << path << ": ok (" << g.model->nodes.size() << " nodes, " << g.model->edges.size() << " edges"

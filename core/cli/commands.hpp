@@ -24,6 +24,9 @@ struct RunArgs {
   bool stats = false, quiet = false;
   std::string report;
   std::string process;  // --process: run the nodes labelled `process: NAME` (graphs across processes)
+  std::string record;   // --record FILE.bag
+  std::vector<std::string> record_ports;
+  std::string replay;   // `replay FILE.bag GRAPH`
 };
 
 int cmd_run(const Common& common, const RunArgs& args);

@@ -61,23 +61,36 @@ int main(int argc, char** argv) {
   app.add_flag("-W,--all-warnings", common.all_warnings,
                "Also warn about unconnected side outputs (by default only outputs a node is for)");
 
+  // The options of a run, shared by `run` and `replay`.
+  auto run_options = [](CLI::App* cmd, RunArgs& r) {
+    cmd->add_option("--set", r.overrides, "Set a parameter (node.param=value, resource.param=value) or a graph argument (arg=value); repeatable")->type_name("N.P=V");
+    cmd->add_option("--frames", r.frames, "Stop after N frames per source")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threads", r.threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
+    cmd->add_option("--max-in-flight", r.max_in_flight, "Frames in the graph at once (default: the graph's)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--opencv-threads", r.opencv_threads, "OpenCV's own worker threads (cv::setNumThreads; default: as it is)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_flag("--stats", r.stats, "Print per-node, per-edge and named-metric statistics");
+    cmd->add_option("--process", r.process,
+                    "Run only the nodes labelled `process: NAME` (unlabelled: main); edges to the other processes "
+                    "travel as ROS topics")
+        ->type_name("NAME");
+    cmd->add_option("--record", r.record, "Record what every edge carries into a rosbag FILE (ros plugin)")->type_name("FILE.bag");
+    cmd->add_option("--record-port", r.record_ports, "Record only this output (NODE.PORT; repeatable)")->type_name("N.P");
+    cmd->add_option("--report", r.report, "Write the run report as JSON to FILE")->type_name("FILE");
+    cmd->add_flag("-q,--quiet", r.quiet, "No progress line");
+  };
   RunArgs run;
   auto* run_cmd = app.add_subcommand("run", "Run a graph until its sources end, --frames N, or Ctrl-C");
   run_cmd->add_option("graph", run.graph, "Graph YAML file")->required();
-  run_cmd->add_option("--set", run.overrides, "Set a parameter (node.param=value, resource.param=value) or a graph argument (arg=value); repeatable")->type_name("N.P=V");
-  run_cmd->add_option("--frames", run.frames, "Stop after N frames per source")->check(CLI::NonNegativeNumber);
-  run_cmd->add_option("--threads", run.threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
-  run_cmd->add_option("--max-in-flight", run.max_in_flight, "Frames in the graph at once (default: the graph's)")
-      ->check(CLI::PositiveNumber);
-  run_cmd->add_option("--opencv-threads", run.opencv_threads, "OpenCV's own worker threads (cv::setNumThreads; default: as it is)")
-      ->check(CLI::PositiveNumber);
-  run_cmd->add_flag("--stats", run.stats, "Print per-node, per-edge and named-metric statistics");
-  run_cmd->add_option("--process", run.process,
-                      "Run only the nodes labelled `process: NAME` (unlabelled: main); edges to the other processes "
-                      "travel as ROS topics")
-      ->type_name("NAME");
-  run_cmd->add_option("--report", run.report, "Write the run report as JSON to FILE")->type_name("FILE");
-  run_cmd->add_flag("-q,--quiet", run.quiet, "No progress line");
+  run_options(run_cmd, run);
+
+  RunArgs replay;
+  auto* replay_cmd = app.add_subcommand(
+      "replay", "Run a graph with its sources replaced by what a rosbag recorded of them (run --record), with their timestamps");
+  replay_cmd->add_option("bag", replay.replay, "The recording (FILE.bag)")->required();
+  replay_cmd->add_option("graph", replay.graph, "Graph YAML file")->required();
+  run_options(replay_cmd, replay);
 
   std::vector<std::string> graphs, validate_overrides;
   auto* validate_cmd = app.add_subcommand("validate", "Check graphs without running them (exit 0 valid, 1 invalid)");
@@ -115,6 +128,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*run_cmd) return cmd_run(common, run);
+    if (*replay_cmd) return cmd_run(common, replay);
     if (*validate_cmd) return cmd_validate(common, graphs, validate_overrides);
     if (*plugins_cmd) return cmd_plugins(common, json);
     if (*dot_cmd) return cmd_dot(common, dot_graph, dot_out);

@@ -11,35 +11,15 @@ namespace {
 
 const std::string kMain = "main";
 
+bool takes_input(BridgeRole role) { return role == BridgeRole::Send || role == BridgeRole::Record; }
+
 const PortSpec& bridge_port(const Contract& c) {
-  return c.bridge_role() == BridgeRole::Send ? c.inputs().front() : c.outputs().front();
+  return takes_input(c.bridge_role()) ? c.inputs().front() : c.outputs().front();
 }
 
 bool is_bridge(const Contract& c, BridgeRole role, const std::string& transport) {
   if (c.bridge_role() != role || c.bridge_transport() != transport) return false;
-  return role == BridgeRole::Send ? c.inputs().size() == 1 : c.outputs().size() == 1;
-}
-
-const PluginRegistry::Entry* find_bridge(const PluginRegistry& reg, BridgeRole role, TypeId type,
-                                         const std::string& transport) {
-  for (const auto& name : reg.type_names()) {
-    const auto* e = reg.find(name);
-    if (e && is_bridge(e->contract, role, transport) && bridge_port(e->contract).type == type) return e;
-  }
-  return nullptr;
-}
-
-// The short names of the types that travel both ways, for the error message.
-std::vector<std::string> carried_types(const PluginRegistry& reg, const std::string& transport) {
-  std::set<std::string> send, both;
-  for (const auto& name : reg.type_names())
-    if (const auto* e = reg.find(name); e && is_bridge(e->contract, BridgeRole::Send, transport))
-      send.insert(bridge_port(e->contract).type.name());
-  for (const auto& name : reg.type_names())
-    if (const auto* e = reg.find(name); e && is_bridge(e->contract, BridgeRole::Receive, transport) &&
-                                        send.count(bridge_port(e->contract).type.name()))
-      both.insert(bridge_port(e->contract).type.name());
-  return {both.begin(), both.end()};
+  return takes_input(role) ? c.inputs().size() == 1 : c.outputs().size() == 1;
 }
 
 const PortSpec& out_port(const GraphModel& g, const EdgeModel& e) {
@@ -51,8 +31,9 @@ bool crosses(const GraphModel& g, const EdgeModel& e) {
 }
 
 // The bridge's parameters: its defaults, with topic, queue and policy set.
-bool bridge_params(const PluginRegistry::Entry& b, const std::string& topic, const EdgeModel& e, Params& out,
-                   std::string& why) {
+// `receivers`: the processes that subscribe (a sender that declares `subscribers` waits for them).
+bool bridge_params(const PluginRegistry::Entry& b, const std::string& topic, const EdgeModel& e, std::size_t receivers,
+                   Params& out, std::string& why) {
   const Contract& c = b.contract;
   const ParamSpec* t = c.find_param("topic");
   const ParamSpec* q = c.find_param("queue");
@@ -72,7 +53,58 @@ bool bridge_params(const PluginRegistry::Entry& b, const std::string& topic, con
   out.set("topic", topic);
   out.set("queue", static_cast<std::int64_t>(e.capacity));
   out.set("policy", std::string(e.policy == QueuePolicy::Latest ? "latest" : "block"));
+  if (const ParamSpec* n = c.find_param("subscribers"); n && n->type == ParamType::Int)
+    out.set("subscribers", static_cast<std::int64_t>(receivers));
   return true;
+}
+
+}  // namespace
+
+const PluginRegistry::Entry* find_bridge(const PluginRegistry& reg, BridgeRole role, TypeId type,
+                                         const std::string& transport) {
+  for (const auto& name : reg.type_names()) {
+    const auto* e = reg.find(name);
+    if (e && is_bridge(e->contract, role, transport) && bridge_port(e->contract).type == type) return e;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> bridged_types(const PluginRegistry& reg, BridgeRole role, const std::string& transport) {
+  std::set<std::string> out;
+  for (const auto& name : reg.type_names())
+    if (const auto* e = reg.find(name); e && is_bridge(e->contract, role, transport))
+      out.insert(bridge_port(e->contract).type.name());
+  return {out.begin(), out.end()};
+}
+
+void copy_needed(const GraphModel& g, const std::vector<bool>& keep, GraphModel& out, std::vector<int>& node_index) {
+  // Resources the kept nodes name, with those they name in turn (each is after the ones it
+  // names, so one pass from the back reaches them all), and the tf sources.
+  std::vector<bool> needed(g.resources.size(), false);
+  for (std::size_t i = 0; i < g.nodes.size(); ++i)
+    if (keep[i])
+      for (const auto& [param, r] : g.nodes[i].resource_refs) needed[static_cast<std::size_t>(r)] = true;
+  for (int r : g.tf_sources) needed[static_cast<std::size_t>(r)] = true;
+  for (std::size_t i = g.resources.size(); i-- > 0;)
+    if (needed[i])
+      for (const auto& [param, r] : g.resources[i].resource_refs) needed[static_cast<std::size_t>(r)] = true;
+  std::vector<int> res_index(g.resources.size(), -1);
+  for (std::size_t i = 0; i < g.resources.size(); ++i) {
+    if (!needed[i]) continue;
+    res_index[i] = static_cast<int>(out.resources.size());
+    ResourceModel r = g.resources[i];
+    for (auto& [param, idx] : r.resource_refs) idx = res_index[static_cast<std::size_t>(idx)];
+    out.resources.push_back(std::move(r));
+  }
+  for (int r : g.tf_sources) out.tf_sources.push_back(res_index[static_cast<std::size_t>(r)]);
+  node_index.assign(g.nodes.size(), -1);
+  for (std::size_t i = 0; i < g.nodes.size(); ++i) {
+    if (!keep[i]) continue;
+    node_index[i] = static_cast<int>(out.nodes.size());
+    NodeModel n = g.nodes[i];
+    for (auto& [param, idx] : n.resource_refs) idx = res_index[static_cast<std::size_t>(idx)];
+    out.nodes.push_back(std::move(n));
+  }
 }
 
 void order_topologically(GraphModel& g) {
@@ -98,8 +130,6 @@ void order_topologically(GraphModel& g) {
   }
 }
 
-}  // namespace
-
 const std::string& process_of(const NodeModel& n) { return n.process.empty() ? kMain : n.process; }
 
 std::string edge_topic(const std::string& graph, const std::string& node, const std::string& port) {
@@ -123,7 +153,10 @@ bool check_crossings(const GraphModel& g, const PluginRegistry& reg, const std::
     const TypeId type = out_port(g, e).type;
     if (find_bridge(reg, BridgeRole::Send, type, transport) && find_bridge(reg, BridgeRole::Receive, type, transport))
       continue;
-    const auto carried = carried_types(reg, transport);
+    std::vector<std::string> carried;
+    const auto received = bridged_types(reg, BridgeRole::Receive, transport);
+    for (const auto& t : bridged_types(reg, BridgeRole::Send, transport))
+      if (contains(received, t)) carried.push_back(t);
     sink.error(e.loc, between + ", but no '" + transport + "' bridge carries " + type.name() +
                           (carried.empty() ? " (no plugin found provides '" + transport +
                                                  "' bridges: is the ros plugin built? see plugins/ros/README.md)"
@@ -154,34 +187,13 @@ std::shared_ptr<GraphModel> split_for_process(const GraphModel& g, const std::st
   out->frames = g.frames;
   out->max_in_flight = g.max_in_flight;
 
-  // Resources the kept nodes name, with those they name in turn (each is after the ones it
-  // names, so one pass from the back reaches them all), and the tf sources.
-  std::vector<bool> needed(g.resources.size(), false);
-  for (std::size_t i = 0; i < g.nodes.size(); ++i)
-    if (keep[i])
-      for (const auto& [param, r] : g.nodes[i].resource_refs) needed[static_cast<std::size_t>(r)] = true;
-  for (int r : g.tf_sources) needed[static_cast<std::size_t>(r)] = true;
-  for (std::size_t i = g.resources.size(); i-- > 0;)
-    if (needed[i])
-      for (const auto& [param, r] : g.resources[i].resource_refs) needed[static_cast<std::size_t>(r)] = true;
-  std::vector<int> res_index(g.resources.size(), -1);
-  for (std::size_t i = 0; i < g.resources.size(); ++i) {
-    if (!needed[i]) continue;
-    res_index[i] = static_cast<int>(out->resources.size());
-    ResourceModel r = g.resources[i];
-    for (auto& [param, idx] : r.resource_refs) idx = res_index[static_cast<std::size_t>(idx)];
-    out->resources.push_back(std::move(r));
-  }
-  for (int r : g.tf_sources) out->tf_sources.push_back(res_index[static_cast<std::size_t>(r)]);
+  std::vector<int> node_index;
+  copy_needed(g, keep, *out, node_index);
 
-  std::vector<int> node_index(g.nodes.size(), -1);
-  for (std::size_t i = 0; i < g.nodes.size(); ++i) {
-    if (!keep[i]) continue;
-    node_index[i] = static_cast<int>(out->nodes.size());
-    NodeModel n = g.nodes[i];
-    for (auto& [param, idx] : n.resource_refs) idx = res_index[static_cast<std::size_t>(idx)];
-    out->nodes.push_back(std::move(n));
-  }
+  // The processes each output port's topic goes to.
+  std::map<std::pair<int, int>, std::set<std::string>> receivers;
+  for (const auto& e : g.edges)
+    if (crosses(g, e)) receivers[{e.from, e.from_port}].insert(process_of(g.nodes[static_cast<std::size_t>(e.to)]));
 
   auto add_bridge = [&](BridgeRole role, const EdgeModel& e, const std::string& name, const std::string& topic) -> int {
     const auto* b = find_bridge(reg, role, out_port(g, e).type, transport);
@@ -194,7 +206,7 @@ std::shared_ptr<GraphModel> split_for_process(const GraphModel& g, const std::st
     n.entry = b;
     n.on_error = b->contract.on_error();
     std::string why;
-    if (!bridge_params(*b, topic, e, n.params, why)) {
+    if (!bridge_params(*b, topic, e, receivers[{e.from, e.from_port}].size(), n.params, why)) {
       sink.error(e.loc, "edge '" + e.text + "': " + why);
       return -1;
     }

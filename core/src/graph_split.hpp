@@ -28,4 +28,17 @@ std::shared_ptr<GraphModel> split_for_process(const GraphModel& g, const std::st
 // "/graspflow/GRAPH/NODE/PORT" with every character ROS names do not allow as '_'.
 std::string edge_topic(const std::string& graph, const std::string& node, const std::string& port);
 
+// Shared by the rewrites of a model (split, record, replay).
+// The node type of `role` for `type` over `transport` (its one port has that type), or null.
+const PluginRegistry::Entry* find_bridge(const PluginRegistry& reg, BridgeRole role, TypeId type,
+                                         const std::string& transport);
+// The types `transport` carries in `role`, for error messages.
+std::vector<std::string> bridged_types(const PluginRegistry& reg, BridgeRole role, const std::string& transport);
+// Copies into `out` the resources that the nodes with keep[i] name, the ones those name, and the
+// tf sources; `index` maps old resource indices to new ones (-1: left out). Also copies the kept
+// nodes with their references re-indexed; `node_index` maps old node indices likewise.
+void copy_needed(const GraphModel& g, const std::vector<bool>& keep, GraphModel& out, std::vector<int>& node_index);
+// topo_order of a model whose forward edges form no cycle.
+void order_topologically(GraphModel& g);
+
 }  // namespace graspflow::detail

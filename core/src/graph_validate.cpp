@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "frames_parse.hpp"
+#include "graph_record.hpp"
 #include "graph_split.hpp"
 #include "graph_validate.hpp"
 #include "param_parse.hpp"
@@ -119,8 +120,12 @@ class Validator {
     }
     if (!sink_.failed() && (!options_.process.empty() || options_.check_processes)) {
       if (check_crossings(*model, reg_, options_.transport, sink_) && !options_.process.empty())
-        return split_for_process(*model, options_.process, reg_, options_.transport, sink_);
+        model = split_for_process(*model, options_.process, reg_, options_.transport, sink_);
     }
+    if (model && !sink_.failed() && !options_.replay_bag.empty())
+      model = replace_sources(*model, options_.replay_bag, reg_, options_.transport, sink_);
+    if (model && !sink_.failed() && !options_.record_bag.empty())
+      model = add_recorders(*model, options_.record_bag, options_.record_ports, reg_, options_.transport, sink_);
     return model;
   }
 

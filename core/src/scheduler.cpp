@@ -40,6 +40,9 @@ class Scheduler {
  public:
   Scheduler(const GraphModel& g, const RunOptions& o) : g_(g), opt_(o) {
     threads_ = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    // Sources that wait for outside data each get a worker of their own on top (Contract::waits_for_data).
+    if (o.threads <= 0)
+      threads_ += static_cast<int>(std::count_if(g.nodes.begin(), g.nodes.end(), [](const NodeModel& n) { return n.contract().waits(); }));
     max_in_flight_ = o.max_in_flight > 0 ? o.max_in_flight : std::max(1, g.max_in_flight);
     nodes_.resize(g.nodes.size());
     edges_.resize(g.edges.size());

@@ -26,11 +26,16 @@ struct PortSpec {
 
 enum class OnError { Stop, Skip };
 
-// Nodes that carry an edge between two processes of one graph (`process:` labels): a sender
-// (one input, a sink) and a receiver (one output, a source) for one type over one transport.
-// The loader puts them in place of each edge that crosses processes; both must declare the
-// string `topic`, the int `queue` and the string `policy` (block | latest) parameters.
-enum class BridgeRole { None, Send, Receive };
+// Nodes that the loader puts into a graph, one type and one transport each:
+//  - Send (one input, a sink) and Receive (one output, a source) carry an edge between two
+//    processes of one graph (`process:` labels) in place of each crossing edge; both declare the
+//    string `topic`, the int `queue` and the string `policy` (block | latest) parameters;
+//  - Record (one input) writes what an output port sends to a log file (`run --record`): string
+//    `topic` and a resource parameter `bag` (the loader adds the writer resource, whose type
+//    provides what `bag` names and takes a string `path`);
+//  - Replay (one output, a source) sends what a log file holds for a topic in place of a source
+//    (`graspflow replay`): string `topic` and string `bag` (the file).
+enum class BridgeRole { None, Send, Receive, Record, Replay };
 
 class Contract {
  public:
@@ -117,6 +122,15 @@ class Contract {
     return *this;
   }
   BridgeRole bridge_role() const { return bridge_role_; }
+
+  // For sources whose process() waits for data from outside the graph (a topic, a device, a
+  // socket): with the default thread count the scheduler adds a worker for each such source in a
+  // graph, so that waiting sources never hold every worker while the rest of the graph has work.
+  Contract& waits_for_data() {
+    waits_for_data_ = true;
+    return *this;
+  }
+  bool waits() const { return waits_for_data_; }
   const std::string& bridge_transport() const { return bridge_transport_; }
 
   const std::string& doc() const { return doc_; }
@@ -149,6 +163,7 @@ class Contract {
   OnError on_error_ = OnError::Stop;
   TypeId provides_;
   BridgeRole bridge_role_ = BridgeRole::None;
+  bool waits_for_data_ = false;
   std::string bridge_transport_;
 };
 

@@ -44,9 +44,12 @@ struct ResourceType {
 struct PluginEntry {
   PluginEntry(NodeType n) : node(std::move(n)) {}  // NOLINT: implicit by design
   PluginEntry(ResourceType r) : resource(std::move(r)), is_resource(true) {}  // NOLINT
+  // A family of node types made by one function (e.g. one per message type).
+  PluginEntry(std::vector<NodeType> g) : group(std::move(g)), is_group(true) {}  // NOLINT
   NodeType node{};
   ResourceType resource{};
-  bool is_resource = false;
+  std::vector<NodeType> group;
+  bool is_resource = false, is_group = false;
 };
 
 struct PluginInfo {
@@ -61,6 +64,7 @@ inline PluginInfo make_plugin_info(std::string name, std::string version, std::v
   PluginInfo info{GRASPFLOW_ABI_VERSION, std::move(name), std::move(version), {}, {}};
   for (auto& e : entries) {
     if (e.is_resource) info.resources.push_back(std::move(e.resource));
+    else if (e.is_group) info.nodes.insert(info.nodes.end(), e.group.begin(), e.group.end());
     else info.nodes.push_back(std::move(e.node));
   }
   return info;

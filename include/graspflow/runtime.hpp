@@ -155,6 +155,13 @@ struct LoadOptions {
   // Check every crossing edge of a labelled graph can travel, also when loading it whole
   // (`graspflow validate`).
   bool check_processes = false;
+  // `run --record FILE.bag`: a recorder of `transport` on every output port that feeds an edge
+  // (or only on the "node.port"s of record_ports), all writing into FILE.
+  std::string record_bag;
+  std::vector<std::string> record_ports;
+  // `graspflow replay FILE.bag G`: every source replaced by players of what FILE recorded of its
+  // output ports, with their original timestamps.
+  std::string replay_bag;
 };
 
 struct LoadedGraph {
