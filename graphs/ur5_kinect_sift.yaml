@@ -8,7 +8,7 @@ nodes:
 edges:
   # queue 1, latest: the arm takes the newest target when it is ready, never a backlog
   - {from: locate.targets, to: arm.target, queue: 1, policy: latest}
-  - kinect.rgb -> draw.image
+  - kinect.image -> draw.image
   - find.objects -> draw.objects
   - locate.objects -> draw.located
   - kinect.ground_truth -> draw.ground_truth

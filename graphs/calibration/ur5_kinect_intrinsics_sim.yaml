@@ -13,4 +13,4 @@ nodes:
   capture: {type: board_capture, params: {board: 8x5, count: 30, min_interval: 0.9, min_motion: 10,
                                           pictures: /tmp/graspflow_calibration/kinect_pictures, name: kinect}}
 edges:
-  - kinect.rgb -> capture.image
+  - kinect.image -> capture.image

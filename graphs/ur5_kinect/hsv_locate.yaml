@@ -7,7 +7,7 @@ nodes:
   locate: {type: pixel_to_world, params: {target_frame: base_link, window: 5, object_size: [0.05, 0.05, 0.05]}}
   error:  {type: pose_error, params: {object: wood_cube}}
 edges:
-  - kinect.rgb -> hsv.image
+  - kinect.image -> hsv.image
   - hsv.objects -> locate.objects
   - kinect.depth -> locate.depth
   - locate.objects -> error.objects

@@ -14,7 +14,7 @@ nodes:
   locate: {type: pixel_to_world, params: {target_frame: base_link, window: 5}}
   error:  {type: pose_error, params: {object: wood_cube}}
 edges:
-  - kinect.rgb -> sift.image
+  - kinect.image -> sift.image
   - sift.features -> find.features
   - {from: find.detections, to: sift.roi, back_edge: true}
   - find.objects -> locate.objects

@@ -3,7 +3,7 @@
 // Example graph (the wood range of [UR5-Kinect] §3.3):
 //   hsv: {type: hsv_segmentation, params: {lower: [10, 43, 46], upper: [18, 255, 255]}}
 //   edges:
-//     - camera.rgb -> hsv.image
+//     - camera.image -> hsv.image
 //     - hsv.objects -> locate.objects
 #include <opencv2/imgproc.hpp>
 

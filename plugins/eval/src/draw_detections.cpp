@@ -3,7 +3,7 @@
 // Example graph:
 //   draw: {type: draw_detections, params: {path: ur5_kinect_sift.png}}
 //   edges:
-//     - kinect.rgb -> draw.image
+//     - kinect.image -> draw.image
 //     - find.objects -> draw.objects
 //     - locate.objects -> draw.located
 //     - kinect.ground_truth -> draw.ground_truth

@@ -32,7 +32,7 @@ View wood_cube_view() {
   const auto r = cam.run();
   EXPECT_TRUE(r.ok) << r.error;
   const auto& gt = cam.outputs("ground_truth").at(0).get<gf::GroundTruth>();
-  const auto& K = *cam.outputs("rgb").at(0).get<gf::Image>().camera;
+  const auto& K = *cam.outputs("image").at(0).get<gf::Image>().camera;
   for (const auto& o : gt.objects)
     if (o.id == "wood_cube") {
       const Eigen::Vector3d c = o.pose_sensor.translation();

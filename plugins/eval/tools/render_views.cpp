@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
       graspflow::Packet rgb, depth_packet, truth;
       graspflow::RunOptions run;
       run.threads = 1;
-      run.observe["camera.rgb"] = [&](const graspflow::Packet& p) { rgb = p; };
+      run.observe["camera.image"] = [&](const graspflow::Packet& p) { rgb = p; };
       run.observe["camera.depth"] = [&](const graspflow::Packet& p) { depth_packet = p; };
       run.observe["camera.ground_truth"] = [&](const graspflow::Packet& p) { truth = p; };
       const auto result = graspflow::run_graph(*loaded.model, run);

@@ -30,7 +30,7 @@ RenderRequest request_for(const SensorNode& node, const Eigen::Isometry3d& pose,
 // ---------------------------------------------------------------- sim_rgbd_camera
 Contract RgbdCamera::describe() {
   Contract c("Simulated RGB-D camera (Kinect v2 defaults): colour, metric depth and ground truth of a MuJoCo scene");
-  c.output<Image>("rgb", "bgr8 image with its CameraModel");
+  c.output<Image>("image", "bgr8 image with its CameraModel");
   c.output<DepthImage>("depth", "CV_32F depth along the optical axis, metres; NaN outside [min_range, max_range]");
   declare_outputs(c);
   declare_common(c, 640, 480, 30.0, "kinect");
@@ -68,7 +68,7 @@ void RgbdCamera::process(NodeContext& ctx) {
     }
   }
   const CameraModel shown = output_camera(cam);
-  ctx.emit("rgb", Image{out.bgr, "bgr8", frame_id(), shown});
+  ctx.emit("image", Image{out.bgr, "bgr8", frame_id(), shown});
   ctx.emit("depth", DepthImage{out.depth, frame_id(), shown});
   ctx.emit("ground_truth", std::move(gt));
   ctx.emit("sensor_pose", pose);

@@ -46,8 +46,8 @@ TEST(SimRgbdCamera, WoodCubeCentreAndDepthMatchItsTruePose) {
   runner.resources(sim_test::world(scene("ur5_kinect.xml"))).params("{camera: kinect, count: 1}");
   const auto result = runner.run();
   ASSERT_TRUE(result.ok) << result.error;
-  ASSERT_EQ(runner.outputs("rgb").size(), 1u);
-  const auto& rgb = runner.outputs("rgb")[0].get<gf::Image>();
+  ASSERT_EQ(runner.outputs("image").size(), 1u);
+  const auto& rgb = runner.outputs("image")[0].get<gf::Image>();
   const auto& depth = runner.outputs("depth")[0].get<gf::DepthImage>();
   ASSERT_EQ(rgb.mat.size(), cv::Size(640, 480));
   ASSERT_TRUE(rgb.camera.has_value());
@@ -144,7 +144,7 @@ TEST(SimRgbdCamera, SameSeedSameFramesOtherSeedOtherFrames) {
     runner.resources(sim_test::world(scene("ur5_kinect.xml"), ", seed: " + s + ", pose_jitter: 0.03, yaw_jitter: 45"))
         .params("{camera: kinect, count: 1, width: 160, height: 120, seed: " + s + ", noise: 0.002, rgb_noise: 3}");
     EXPECT_TRUE(runner.run().ok);
-    return runner.outputs("rgb")[0].get<gf::Image>().mat.clone();
+    return runner.outputs("image")[0].get<gf::Image>().mat.clone();
   };
   const cv::Mat a = render(7), b = render(7), c = render(8);
   EXPECT_EQ(cv::norm(a, b, cv::NORM_L1), 0.0);
@@ -161,7 +161,7 @@ TEST(SimRgbdCamera, TextureJitterChangesTheObjectsNotTheScenery) {
     cv::Mat objects = cv::Mat::zeros(120, 160, CV_8U);
     for (const auto& o : runner.outputs("ground_truth")[0].get<gf::GroundTruth>().objects)
       if (!o.mask.empty()) objects |= o.mask;
-    return std::make_pair(runner.outputs("rgb")[0].get<gf::Image>().mat.clone(), objects);
+    return std::make_pair(runner.outputs("image")[0].get<gf::Image>().mat.clone(), objects);
   };
   const auto [plain, mask] = render(3, 0.0);
   const auto [a, mask_a] = render(3, 0.5);
@@ -268,7 +268,7 @@ TEST(SimCameras, CalibrationFileGivesTheOutputsItsCameraModel) {
       .params("{camera: kinect, count: 1, width: 160, height: 120, calibration: '" + opencv_file + "'}");
   const auto r = rgbd.run();
   ASSERT_TRUE(r.ok) << r.error;
-  const auto& rgb = rgbd.outputs("rgb")[0].get<gf::Image>();
+  const auto& rgb = rgbd.outputs("image")[0].get<gf::Image>();
   ASSERT_TRUE(rgb.camera.has_value());
   expect_file_model(*rgb.camera, "rgb");
   expect_file_model(*rgbd.outputs("depth")[0].get<gf::DepthImage>().camera, "depth");

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   fs::create_directories(out_dir);
   std::vector<std::string> classes;
   const bool rgbd = node_type == "sim_rgbd_camera";
-  const std::string image_port = rgbd ? "rgb" : "image";
+  const std::string image_port = "image";
   const double fps = settle > 0 ? 1.0 / settle : 30.0;
   graspflow::print_progress(0, count);
   graspflow::PluginRegistry registry;
