@@ -46,7 +46,7 @@ void dispatch_external_verb(int argc, char** argv, const std::set<std::string>& 
 
 int main(int argc, char** argv) {
   using namespace graspflow::cli;
-  dispatch_external_verb(argc, argv, {"run", "validate", "plugins", "dot", "bench"});
+  dispatch_external_verb(argc, argv, {"run", "replay", "validate", "plugins", "dot", "bench"});
   CLI::App app{"graspflow: perception graphs for robot grasping.\n"
                "Exit codes: 0 ok, 1 invalid graph, 2 usage error, 3 run failed, 130 interrupted.\n"
                "Plugins may add verbs as executables named graspflow-VERB next to this one (e.g. train-views)."};

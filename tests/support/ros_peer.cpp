@@ -77,6 +77,12 @@ std::string RosPeer::output() const {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+void RosPeer::kill_now() {
+  if (group_ <= 0) return;
+  kill(-group_, SIGKILL);
+  stop();
+}
+
 void RosPeer::stop() {
   if (group_ <= 0) return;
   // SIGINT first: rostopic and rosbag shut down cleanly on it (unregistering from the master).
@@ -90,7 +96,9 @@ void RosPeer::stop() {
     waitpid(pid_, &status, 0);
     pid_ = -1;
   }
-  // Whatever the peer started and left behind in its group.
+  // What the peer started may still be finishing (rosbag record's recorder closes its bag after
+  // the Python front end has gone): a moment for it, then nothing of the group is left.
+  for (int i = 0; i < 200 && kill(-group_, 0) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   kill(-group_, SIGKILL);
   group_ = -1;
 }

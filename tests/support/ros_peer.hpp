@@ -26,6 +26,8 @@ class RosPeer {
   // Waits until its output contains `text`; false on timeout or when it exited without it.
   bool wait_output(const std::string& text, std::chrono::milliseconds timeout);
   void stop();
+  // SIGKILL at once: the process dies as in a crash or a power cut, with no clean shutdown.
+  void kill_now();
 
   bool running();
   int exit_code() const { return exit_code_; }  // -1 while running or when killed
