@@ -4,6 +4,7 @@
 #   ./setup.sh run        build (Release) and run the main job: the UR5 + Kinect cell in simulation
 #                         (graphs/ur5_kinect_sift.yaml), printing what it found, the error against
 #                         ground truth and whether the cube was lifted; writes BUILD_DIR/ur5_kinect_sift.png
+#                         and the located cube per frame to BUILD_DIR/ur5_kinect_sift.jsonl
 #   ./setup.sh test       build (Release) and run every test
 #   ./setup.sh demo       build and run graphs/demo.yaml (synthetic frames, no simulator)
 #   ./setup.sh sanitize   ASan+UBSan build running every test; TSan build running the scheduler tests
@@ -64,7 +65,7 @@ case "${1:-run}" in
     build "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
     shift || true
     "$BUILD_DIR/bin/graspflow" run graphs/ur5_kinect_sift.yaml --stats \
-      --set "draw.path=$BUILD_DIR/ur5_kinect_sift.png" "$@"
+      --set "draw.path=$BUILD_DIR/ur5_kinect_sift.png" --set "results=$BUILD_DIR/ur5_kinect_sift.jsonl" "$@"
     echo "annotated image: $BUILD_DIR/ur5_kinect_sift.png"
     ;;
   demo)

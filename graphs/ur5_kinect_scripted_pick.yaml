@@ -3,6 +3,8 @@ description: UR5 + Robotiq 2F-85 picks the wood cube at its true pose (sim groun
 # The cell's Kinect (for its ground truth), the arm and grasp_outcome come from the cell
 # fragments; truth_to_grasp stands in for recognition + pixel_to_world. A perception graph
 # (ur5_kinect_sift/hsv) that fails while this one lifts the cube points at perception.
+# Its targets are the simulator's truth, so it runs with the simulated Kinect only (camera=sim,
+# the default); recorded frames have none.
 include: [cells/ur5_table.yaml, cells/ur5_arm.yaml]
 nodes:
   truth: {type: truth_to_grasp, params: {object: wood_cube, target_frame: base_link}}

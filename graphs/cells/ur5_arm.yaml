@@ -8,14 +8,15 @@
 #   ur             the real controller:  --set robot=ur --set ur_host=<controller IP>   cells/ur5_arm_ur.yaml
 #   ursim          UR's offline simulator, kinematic gripper               cells/ur5_arm_ursim.yaml
 # (docs/setups/ur5_kinect.md).
+#
+# grasp_outcome reads the simulator's ground truth, so it comes from cells/ur5_outcome_${truth}.yaml:
+# `truth` is declared by the camera fragment that cells/ur5_table.yaml (included before this file)
+# chose: sim with the simulated Kinect, none with recorded frames.
 description: ur5_kinect cell - the arm, its pick strategy and the grasp outcome
 args: {robot: sim, ur_host: ~}
-include: ["ur5_arm_${robot}.yaml"]
+include: ["ur5_arm_${robot}.yaml", "ur5_outcome_${truth}.yaml"]
 resources:
   # The thesis' pre-grasp height; its SRDF's open and grasp widths and its ready pose are the defaults.
   pick: {type: top_pick, params: {pregrasp_height: 0.27}}
 nodes:
   arm:    {type: arm_pick_sink, params: {arm: ur5, gripper: gripper, strategy: pick}}
-  lifted: {type: grasp_outcome, params: {object: wood_cube, lift_height: 0.05, hold_time: 1.0}}
-edges:
-  - kinect.ground_truth -> lifted.ground_truth

@@ -19,6 +19,12 @@ if(GRASPFLOW_BUILD_TESTS)
   graspflow_add_test(ur5_kinect_graph_test SOURCES tests/ur5_kinect_graph_test.cpp LABELS graphs)
   add_dependencies(ur5_kinect_graph_test graspflow_eval graspflow_geometry graspflow_sim graspflow_features
                    graspflow_recognition graspflow_color graspflow_arms)
+  # The same graphs on frames recorded from the sim (camera=files), through the CLI; also needs
+  # the io plugin (image_files, image_writer, json_writer).
+  graspflow_add_test(ur5_kinect_files_test SOURCES tests/ur5_kinect_files_test.cpp LIBS nlohmann_json::nlohmann_json
+                     LABELS graphs)
+  add_dependencies(ur5_kinect_files_test graspflow_eval graspflow_geometry graspflow_sim graspflow_features
+                   graspflow_recognition graspflow_color graspflow_arms graspflow_io)
 endif()
 
 # Training views (image, mask, depth) of one sim object for `graspflow train-views`

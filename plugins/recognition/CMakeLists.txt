@@ -28,4 +28,10 @@ if(GRASPFLOW_BUILD_TESTS)
       LIBS graspflow_recognition_core graspflow_recognition_testdata LABELS recognition)
     add_dependencies(recognition_${t}_test graspflow_recognition graspflow-train-views)
   endforeach()
+  # Real photographs (Debian's opencv-doc): train-views and tests/graphs/find_in_photos.yaml
+  # through the CLI, so also the io (image_files, json_writer) and features plugins.
+  graspflow_add_test(recognition_photos_test SOURCES tests/photos_test.cpp
+    LIBS opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json LABELS recognition)
+  target_compile_definitions(recognition_photos_test PRIVATE GRASPFLOW_OPENCV_SAMPLES="/usr/share/doc/opencv-doc/examples/data")
+  add_dependencies(recognition_photos_test graspflow_recognition graspflow-train-views graspflow_features graspflow_io)
 endif()

@@ -54,8 +54,9 @@ gf::RunReport run(const std::string& graph, int frames) {
     loaded = true;
   }
   const auto png = fs::temp_directory_path() / ("gf_" + graph + "_" + std::to_string(::getpid()) + ".png");
+  const auto results = fs::path(png).replace_extension(".jsonl");
   gf::LoadOptions lo;
-  lo.overrides = {"kinect.count=" + std::to_string(frames), "draw.path=" + png.string()};
+  lo.overrides = {"kinect.count=" + std::to_string(frames), "draw.path=" + png.string(), "results=" + results.string()};
   const auto g = gf::load_graph_file(kGraphs + "/" + graph + ".yaml", reg, lo);
   std::string diag;
   for (const auto& d : g.diagnostics) diag += d.str() + "\n";
@@ -67,6 +68,8 @@ gf::RunReport run(const std::string& graph, int frames) {
   EXPECT_TRUE(r.ok) << r.error;
   EXPECT_TRUE(fs::exists(png)) << "no annotated image";
   fs::remove(png);
+  EXPECT_TRUE(fs::exists(results)) << "no results file";
+  fs::remove(results);
   return r.report;
 }
 

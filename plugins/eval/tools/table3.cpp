@@ -169,7 +169,11 @@ int main(int argc, char** argv) {
           const fs::path pic = o.grasp_images ? fs::path(o.out) / ("grasp_" + m + "_" + std::to_string(i) + ".png")
                                               : fs::temp_directory_path() / ("graspflow_table3_" + m + ".png");
           ov.push_back("draw.path=" + pic.string());
+          // The graph's JSON lines are not part of the benchmark.
+          const fs::path results = fs::temp_directory_path() / ("graspflow_table3_" + m + ".jsonl");
+          ov.push_back("results=" + results.string());
           const auto r = run(reg, file, "", ov, o);
+          fs::remove(results);
           if (!o.grasp_images) fs::remove(pic);
           if (!r.ok) throw std::runtime_error("grasp " + m + ", run " + std::to_string(i) + ": " + r.error);
           ++g.runs;

@@ -1,0 +1,12 @@
+# The simulated Kinect v2 of the ur5_kinect cell (cells/ur5_table.yaml, camera=sim): colour,
+# registered metric depth and the simulator's ground truth, so the evaluation nodes are on by
+# default (truth=sim; --set truth=none leaves them out, as on recorded frames).
+description: ur5_kinect cell - the simulated Kinect v2
+args: {truth: sim}
+nodes:
+  # Kinect v2 colour camera (640x480, fx = fy = 589.37 from the thesis' camera_info) with
+  # registered metric depth. Depth noise 1.5 mm (Kinect v2 at about 0.8 m), colour noise 2 grey levels.
+  # 12 s of simulation at 10 fps: the arm steps the physics through its ~10 s pick, and the frames
+  # after it show grasp_outcome whether the cube stayed up (the Kinect's 30 fps would triple the
+  # renders and change nothing the graphs measure).
+  kinect: {type: sim_rgbd_camera, params: {world: world, camera: kinect, noise: 0.0015, rgb_noise: 2, fps: 10, count: 120}}
