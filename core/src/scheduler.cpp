@@ -163,6 +163,23 @@ class Scheduler {
     auto last_progress = Clock::now();
     while (true) {
       poll_interrupt();
+      if (!ended_.empty() && !aborting_) {
+        NodeRt* n = ended_.back();
+        ended_.pop_back();
+        ++running_;
+        lk.unlock();
+        std::vector<std::pair<std::string, double>> recorded;
+        try {
+          TaskContext ctx(g_, *n, nullptr, stopping_, resources_, &opt_.on_log, &limiter_, &recorded);
+          n->instance->inputs_ended(ctx);
+        } catch (const std::exception& e) {
+          spdlog::error("{} failed at the end of its inputs: {}", describe(*n), e.what());
+        }
+        lk.lock();
+        merge_metrics(recorded);
+        --running_;
+        continue;
+      }
       Task task;
       if (!aborting_ && pick(task)) {
         ++running_;
@@ -320,6 +337,7 @@ class Scheduler {
     if (n.finished) return;
     n.finished = true;
     ++finished_count_;
+    if (!n.source && n.started && !stopping_) ended_.push_back(&n);  // Node::inputs_ended, run by a worker
     for (int ei : n.in_edge) {
       if (ei < 0) continue;
       EdgeRt& e = edges_[ei];
@@ -475,6 +493,7 @@ class Scheduler {
   bool aborting_ = false, interrupted_ = false;
   std::string failed_;
   std::int64_t frames_ = 0;
+  std::vector<NodeRt*> ended_;  // finished nodes whose inputs_ended() is due
   std::int64_t finished_count_ = 0;
   std::map<std::string, MetricStats> metrics_;
   Histogram e2e_;

@@ -12,6 +12,11 @@
 # grasp_outcome reads the simulator's ground truth, so it comes from cells/ur5_outcome_${truth}.yaml:
 # `truth` is declared by the camera fragment that cells/ur5_table.yaml (included before this file)
 # chose: sim with the simulated Kinect, none with recorded frames.
+#
+# `process: cell`: split across processes (`graspflow run G --process cell` beside `--process
+# main` for the perception), the arm, its resources and the grasp outcome run on their own and
+# the targets reach them as a ROS topic (docs/setups/ur5_kinect.md, "Across processes"). The
+# simulated Kinect is in that process too: it must see the physics the arm moves.
 description: ur5_kinect cell - the arm, its pick strategy and the grasp outcome
 args: {robot: sim, ur_host: ~}
 include: ["ur5_arm_${robot}.yaml", "ur5_outcome_${truth}.yaml"]
@@ -19,4 +24,4 @@ resources:
   # The thesis' pre-grasp height; its SRDF's open and grasp widths and its ready pose are the defaults.
   pick: {type: top_pick, params: {pregrasp_height: 0.27}}
 nodes:
-  arm:    {type: arm_pick_sink, params: {arm: ur5, gripper: gripper, strategy: pick}}
+  arm:    {type: arm_pick_sink, process: cell, params: {arm: ur5, gripper: gripper, strategy: pick}}

@@ -9,4 +9,7 @@ nodes:
   # 12 s of simulation at 10 fps: the arm steps the physics through its ~10 s pick, and the frames
   # after it show grasp_outcome whether the cube stayed up (the Kinect's 30 fps would triple the
   # renders and change nothing the graphs measure).
-  kinect: {type: sim_rgbd_camera, params: {world: world, camera: kinect, noise: 0.0015, rgb_noise: 2, fps: 10, count: 120}}
+  # Process cell when the graph is split across processes: the simulated camera must see the arm
+  # that moves in its world (a real camera is in the real world whatever process reads it).
+  kinect: {type: sim_rgbd_camera, process: cell,
+           params: {world: world, camera: kinect, noise: 0.0015, rgb_noise: 2, fps: 10, count: 120}}

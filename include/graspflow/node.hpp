@@ -96,6 +96,11 @@ class Node {
   virtual ~Node() = default;
   virtual void start(NodeContext& /*ctx*/) {}
   virtual void process(NodeContext& ctx) = 0;
+  // Called once, between the last process() and stop(), when no input will bring another value
+  // (every producer has finished and what it sent is consumed) while the rest of the graph may
+  // still run. Not called when the run is stopped first. For a node that must tell the outside
+  // its stream ended without waiting for the whole graph (a cross-process sender).
+  virtual void inputs_ended(NodeContext& /*ctx*/) {}
   // Called once for every started node, also after errors: release hardware, make arms safe.
   virtual void stop(NodeContext& /*ctx*/) {}
 };

@@ -34,6 +34,28 @@ else()
   message(STATUS "graph_bench: ROS 1 nodelet baseline off (needs libroscpp-dev and libnodeletlib-dev)")
 endif()
 
+# One image edge between two processes of a graph (the ros plugin's bridges) against a plain
+# roscpp publisher / subscriber pair, on a private master (ros_edge_bench.cpp).
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(GRASPFLOW_ROS_EDGE QUIET IMPORTED_TARGET roscpp sensor_msgs)
+endif()
+if(GRASPFLOW_ROS_EDGE_FOUND AND TARGET graspflow_ros)
+  add_executable(ros_edge_bench ros_edge_bench.cpp ${PROJECT_SOURCE_DIR}/tests/support/ros_master.cpp)
+  target_include_directories(ros_edge_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_link_libraries(ros_edge_bench PRIVATE PkgConfig::GRASPFLOW_ROS_EDGE nlohmann_json::nlohmann_json)
+  target_compile_definitions(ros_edge_bench PRIVATE
+    GRASPFLOW_CLI="$<TARGET_FILE:graspflow>"
+    GRASPFLOW_PLUGIN_DIR="${GRASPFLOW_PLUGIN_OUTPUT_DIR}"
+    GRASPFLOW_TEST_PLUGIN_DIR="${GRASPFLOW_TEST_PLUGIN_DIR}"
+    GRASPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(ros_edge_bench graspflow graspflow_ros graspflow_test_nodes)
+  graspflow_warnings(ros_edge_bench)
+  if(GRASPFLOW_BUILD_TESTS)
+    add_test(NAME ros_edge_bench_quick COMMAND ros_edge_bench --frames 20 --repeat 1)
+    set_tests_properties(ros_edge_bench_quick PROPERTIES LABELS "bench;ros" TIMEOUT 120)
+  endif()
+endif()
+
 if(GRASPFLOW_BUILD_TESTS)
   add_test(NAME graph_bench_quick COMMAND graph_bench --quick)
   set_tests_properties(graph_bench_quick PROPERTIES LABELS bench TIMEOUT 300)

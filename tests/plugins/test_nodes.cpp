@@ -426,6 +426,49 @@ class IntBridge : public gf::Node {
   }
 };
 
+// For the cross-process edge benchmark: images stamped with the wall clock (ns since the epoch),
+// optionally paced, and a sink that records how old each one is when it arrives.
+class WallClockImages : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("bench source: bgr8 images stamped with the system clock");
+    c.output<gf::Image>("image", "a grey image");
+    c.param<std::int64_t>("count", 100, "images").at_least(0);
+    c.param<std::int64_t>("width", 640, "pixels").range(1, 8192);
+    c.param<std::int64_t>("height", 480, "pixels").range(1, 8192);
+    c.param<double>("period_ms", 0.0, "pause between images; 0: as fast as the graph takes them").at_least(0);
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    const auto& p = ctx.params();
+    if (ctx.invocation() >= p.get<std::int64_t>("count")) return ctx.close();
+    if (p.get<double>("period_ms") > 0 && ctx.invocation() > 0)
+      std::this_thread::sleep_for(std::chrono::microseconds(static_cast<std::int64_t>(p.get<double>("period_ms") * 1000)));
+    if (mat_.empty()) mat_ = cv::Mat(p.get<int>("height"), p.get<int>("width"), CV_8UC3, cv::Scalar(90, 120, 150));
+    ctx.set_timestamp(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+    gf::Image img;
+    img.mat = mat_;
+    ctx.emit("image", std::move(img));
+  }
+
+ private:
+  cv::Mat mat_;
+};
+
+class WallClockLatency : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("bench sink: records latency_ms (system clock now - the image's timestamp) and arrival_s");
+    c.input<gf::Image>("image", "an image from wall_clock_images");
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    ctx.record("latency_ms", static_cast<double>(now - ctx.timestamp()) * 1e-6);
+    ctx.record("arrival_s", static_cast<double>(now % 1000000000000LL) * 1e-9);
+  }
+};
+
 }  // namespace
 
 GRASPFLOW_PLUGIN("test_nodes", "1.0.0", GRASPFLOW_NODE(Counter, "counter"), GRASPFLOW_NODE(Passthrough, "passthrough"),
@@ -434,7 +477,8 @@ GRASPFLOW_PLUGIN("test_nodes", "1.0.0", GRASPFLOW_NODE(Counter, "counter"), GRAS
                  GRASPFLOW_NODE(Configurable, "configurable"), GRASPFLOW_NODE(ImageSource, "image_source"),
                  GRASPFLOW_NODE(ImageSink, "image_sink"), GRASPFLOW_NODE(WrongType, "wrong_type"),
                  GRASPFLOW_NODE(Maybe, "maybe"), GRASPFLOW_NODE(StoreUser, "store_user"), GRASPFLOW_NODE(Chatter, "chatter"),
-                 GRASPFLOW_NODE(FrameProbe, "frame_probe"),
+                 GRASPFLOW_NODE(FrameProbe, "frame_probe"), GRASPFLOW_NODE(WallClockImages, "wall_clock_images"),
+                 GRASPFLOW_NODE(WallClockLatency, "wall_clock_latency"),
                  GRASPFLOW_NODE(IntBridge<gf::BridgeRole::Send>, "test_send_int"),
                  GRASPFLOW_NODE(IntBridge<gf::BridgeRole::Receive>, "test_receive_int"), GRASPFLOW_RESOURCE(StoreResource, "store"),
                  GRASPFLOW_RESOURCE(OtherResource, "other"), GRASPFLOW_RESOURCE(MovingTransformResource, "moving_tf"))

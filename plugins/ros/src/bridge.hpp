@@ -6,8 +6,9 @@
 // with a sensor_msgs/CameraInfo on TOPIC/camera_info published just before, PointCloud as
 // sensor_msgs/PointCloud2) and as a graspflow_msgs/Packet otherwise (packet_codec.hpp). Beside
 // the data, each topic has two small ones:
-//   TOPIC/eos  std_msgs/UInt64, latched: the sender's stop() publishes how many it sent, so the
-//              receiver closes (and its part of the graph drains) when it has them all;
+//   TOPIC/eos  std_msgs/UInt64, latched: once its input has ended the sender publishes how many
+//              it sent, so the receiver closes (and its part of the graph drains) when it has
+//              them all;
 //   TOPIC/ack  std_msgs/UInt64: each receiver acknowledges the sequence number it emitted;
 //   TOPIC/alive std_msgs/UInt64, every 0.1 s: the sender's heartbeat (messages sent so far). A
 //              process that dies stays registered with the master and roscpp keeps retrying its
@@ -48,6 +49,7 @@ template <class T>
 struct Carriage {
   using Msg = graspflow_msgs::Packet;
   static constexpr bool kCamera = false;
+  static void fill(Msg& m, const T& v, Timestamp ts, std::uint64_t seq) { m = to_msg(v, ts, seq); }
   static Msg to_msg(const T& v, Timestamp ts, std::uint64_t seq) {
     Msg m;
     m.header = rosconv::make_header(ts, "");
@@ -69,9 +71,13 @@ template <>
 struct Carriage<Image> {
   using Msg = sensor_msgs::Image;
   static constexpr bool kCamera = true;
-  static Msg to_msg(const Image& v, Timestamp ts, std::uint64_t seq) {
-    Msg m = rosconv::to_image_msg(v, ts);
+  static void fill(Msg& m, const Image& v, Timestamp ts, std::uint64_t seq) {
+    rosconv::to_image_msg(v, ts, m);
     m.header.seq = static_cast<std::uint32_t>(seq);
+  }
+  static Msg to_msg(const Image& v, Timestamp ts, std::uint64_t seq) {
+    Msg m;
+    fill(m, v, ts, seq);
     return m;
   }
   static Image from_msg(const Msg& m, const std::optional<CameraModel>& camera) {
@@ -88,9 +94,13 @@ template <>
 struct Carriage<DepthImage> {
   using Msg = sensor_msgs::Image;
   static constexpr bool kCamera = true;
-  static Msg to_msg(const DepthImage& v, Timestamp ts, std::uint64_t seq) {
-    Msg m = rosconv::to_depth_msg(v, ts);
+  static void fill(Msg& m, const DepthImage& v, Timestamp ts, std::uint64_t seq) {
+    rosconv::to_depth_msg(v, ts, m);
     m.header.seq = static_cast<std::uint32_t>(seq);
+  }
+  static Msg to_msg(const DepthImage& v, Timestamp ts, std::uint64_t seq) {
+    Msg m;
+    fill(m, v, ts, seq);
     return m;
   }
   static DepthImage from_msg(const Msg& m, const std::optional<CameraModel>& camera) {
@@ -107,6 +117,7 @@ template <>
 struct Carriage<PointCloud> {
   using Msg = sensor_msgs::PointCloud2;
   static constexpr bool kCamera = false;
+  static void fill(Msg& m, const PointCloud& v, Timestamp ts, std::uint64_t seq) { m = to_msg(v, ts, seq); }
   static Msg to_msg(const PointCloud& v, Timestamp ts, std::uint64_t seq) {
     Msg m = rosconv::to_cloud_msg(v, ts);
     m.header.seq = static_cast<std::uint32_t>(seq);
@@ -146,7 +157,9 @@ class Send : public Node {
     pub_ = nh.advertise<typename Carriage<T>::Msg>(topic_, static_cast<std::uint32_t>(queue_));
     if constexpr (Carriage<T>::kCamera) info_pub_ = nh.advertise<sensor_msgs::CameraInfo>(topic_ + "/camera_info", static_cast<std::uint32_t>(queue_));
     eos_pub_ = nh.advertise<std_msgs::UInt64>(topic_ + "/eos", 1, /*latch=*/true);
-    ack_sub_ = nh.subscribe(topic_ + "/ack", 64, &Send::on_ack, this);
+    // Acknowledgements are small and their delay is the edge's: no Nagle (it holds small writes
+    // back up to 40 ms on Linux).
+    ack_sub_ = nh.subscribe(topic_ + "/ack", 64, &Send::on_ack, this, ros::TransportHints().tcpNoDelay());
     alive_pub_ = nh.advertise<std_msgs::UInt64>(topic_ + "/alive", 1);
     heartbeat_ = nh.createSteadyTimer(ros::WallDuration(0.1), [this](const ros::SteadyTimerEvent&) {
       std_msgs::UInt64 m;
@@ -174,23 +187,27 @@ class Send : public Node {
     if constexpr (Carriage<T>::kCamera) {
       if (const auto cam = Carriage<T>::camera(v)) info_pub_.publish(rosconv::to_camera_info(*cam, ctx.timestamp(), Carriage<T>::frame(v)));
     }
-    pub_.publish(Carriage<T>::to_msg(v, ctx.timestamp(), sent_));
+    Carriage<T>::fill(msg_, v, ctx.timestamp(), sent_);
+    pub_.publish(msg_);
     ++sent_;
     check_receivers(ctx);
   }
 
+  // The end of the stream is told as soon as the input has ended, not when this process's graph
+  // ends: two processes that feed each other (camera -> perception -> arm in the camera's
+  // process) would otherwise each wait for the other's end.
+  void inputs_ended(NodeContext& ctx) override { end_stream(ctx); }
+
   void stop(NodeContext& ctx) override {
     if (!conn_) return;
-    std_msgs::UInt64 eos;
-    eos.data = sent_;
-    eos_pub_.publish(eos);
+    end_stream(ctx);
     // roscpp has no flush: give the receivers a moment to take what is queued (with `block`,
     // until each acknowledged the last message), so that ending this process loses nothing.
     const auto t0 = std::chrono::steady_clock::now();
     while (pub_.getNumSubscribers() > 0 && seconds_since(t0) < 2.0 && !(block_ && all_acked(sent_)))
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     if (!block_ && pub_.getNumSubscribers() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    check_receivers(ctx);
+    // Receivers leaving after the end of stream is the normal end, not a loss.
     heartbeat_.stop();
     alive_pub_.shutdown();
     ack_sub_.shutdown();
@@ -203,6 +220,14 @@ class Send : public Node {
  private:
   static double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  void end_stream(NodeContext& ctx) {
+    if (eos_sent_ || !conn_) return;
+    check_receivers(ctx);  // one that left before the end of the stream was lost
+    std_msgs::UInt64 eos;
+    eos.data = sent_;
+    eos_pub_.publish(eos);
+    eos_sent_ = true;
   }
   void on_ack(const ros::MessageEvent<const std_msgs::UInt64>& e) {
     std::lock_guard<std::mutex> lock(mu_);
@@ -242,6 +267,7 @@ class Send : public Node {
   }
 
   std::shared_ptr<rosnode::RosConnection> conn_;
+  typename Carriage<T>::Msg msg_;  // reused: its buffers are allocated once for a stream of equal frames
   ros::Publisher pub_, info_pub_, eos_pub_, alive_pub_;
   ros::Subscriber ack_sub_;
   ros::SteadyTimer heartbeat_;
@@ -249,6 +275,7 @@ class Send : public Node {
   std::int64_t queue_ = 4;
   bool block_ = true;
   std::atomic<std::uint64_t> sent_{0};
+  bool eos_sent_ = false;
   std::size_t subscribers_ = 0;
   std::mutex mu_;
   std::map<std::string, std::uint64_t> acked_;  // receiver -> messages it acknowledged
@@ -286,9 +313,10 @@ class Receive : public Node {
     const auto ros_queue = static_cast<std::uint32_t>(block_ ? queue_ + 16 : queue_);
     sub_ = nh.subscribe<Msg>(topic_, ros_queue, &Receive::on_msg, this, ros::TransportHints().tcpNoDelay());
     if constexpr (Carriage<T>::kCamera)
-      info_sub_ = nh.subscribe<sensor_msgs::CameraInfo>(topic_ + "/camera_info", ros_queue + 4, &Receive::on_info, this);
-    eos_sub_ = nh.subscribe<std_msgs::UInt64>(topic_ + "/eos", 1, &Receive::on_eos, this);
-    alive_sub_ = nh.subscribe<std_msgs::UInt64>(topic_ + "/alive", 1, &Receive::on_alive, this);
+      info_sub_ = nh.subscribe<sensor_msgs::CameraInfo>(topic_ + "/camera_info", ros_queue + 4, &Receive::on_info, this,
+                                                         ros::TransportHints().tcpNoDelay());
+    eos_sub_ = nh.subscribe<std_msgs::UInt64>(topic_ + "/eos", 1, &Receive::on_eos, this, ros::TransportHints().tcpNoDelay());
+    alive_sub_ = nh.subscribe<std_msgs::UInt64>(topic_ + "/alive", 1, &Receive::on_alive, this, ros::TransportHints().tcpNoDelay());
     if (block_) ack_pub_ = nh.advertise<std_msgs::UInt64>(topic_ + "/ack", 64);
     started_ = std::chrono::steady_clock::now();
   }
@@ -296,25 +324,32 @@ class Receive : public Node {
   void process(NodeContext& ctx) override {
     const auto& p = ctx.params();
     std::unique_lock<std::mutex> lock(mu_);
-    auto last_data = std::chrono::steady_clock::now();
-    while (queue_in_.empty()) {
-      if (ctx.stop_requested()) return ctx.close();
-      if (eos_ && (received_ + dropped_ >= *eos_ || seconds_since(last_data) > 1.0)) return ctx.close();
-      had_publisher_ = had_publisher_ || last_alive_.has_value();
-      if (last_alive_ && !eos_ && seconds_since(*last_alive_) > p.get<double>("lost_after_s")) {
-        ctx.log(LogLevel::Error, "sender of topic '" + topic_ + "' lost before the end of its stream (after " +
-                                     std::to_string(received_) + " messages): this part of the graph ends");
-        ctx.record("lost_senders", 1);
-        return ctx.close();
+    boost::shared_ptr<const Msg> msg;
+    // A message not newer than the last one emitted (roscpp delivers one twice when it briefly
+    // holds two links to one publisher) is skipped: a source's timestamps must increase.
+    for (;;) {
+      auto last_data = std::chrono::steady_clock::now();
+      while (queue_in_.empty()) {
+        if (ctx.stop_requested()) return ctx.close();
+        if (eos_ && (received_ + dropped_ >= *eos_ || seconds_since(last_data) > 1.0)) return ctx.close();
+        had_publisher_ = had_publisher_ || last_alive_.has_value();
+        if (last_alive_ && !eos_ && seconds_since(*last_alive_) > p.get<double>("lost_after_s")) {
+          ctx.log(LogLevel::Error, "sender of topic '" + topic_ + "' lost before the end of its stream (after " +
+                                       std::to_string(received_) + " messages): this part of the graph ends");
+          ctx.record("lost_senders", 1);
+          return ctx.close();
+        }
+        const double timeout = p.get<double>("timeout_s");
+        if (!had_publisher_ && timeout > 0 && seconds_since(started_) > timeout)
+          throw std::runtime_error("nothing published on topic '" + topic_ + "' within " + std::to_string(timeout) +
+                                   " s (master " + conn_->master_uri() + "): start the process that sends it (graspflow run GRAPH --process NAME)");
+        cv_.wait_for(lock, std::chrono::milliseconds(20));
       }
-      const double timeout = p.get<double>("timeout_s");
-      if (!had_publisher_ && timeout > 0 && seconds_since(started_) > timeout)
-        throw std::runtime_error("nothing published on topic '" + topic_ + "' within " + std::to_string(timeout) +
-                                 " s (master " + conn_->master_uri() + "): start the process that sends it (graspflow run GRAPH --process NAME)");
-      cv_.wait_for(lock, std::chrono::milliseconds(20));
+      msg = queue_in_.front();
+      queue_in_.pop_front();
+      if (!emitted_ || rosconv::from_ros_time(msg->header.stamp) > last_ts_) break;
+      ctx.record("out_of_order", 1);
     }
-    const auto msg = queue_in_.front();
-    queue_in_.pop_front();
     const std::uint64_t seq = Carriage<T>::seq(*msg);
     if (received_ + dropped_ > 0 && seq > last_seq_ + 1) {
       dropped_ += seq - last_seq_ - 1;
@@ -338,6 +373,8 @@ class Receive : public Node {
       infos_.erase(infos_.begin(), infos_.upper_bound(ts));
     }
     lock.unlock();
+    emitted_ = true;
+    last_ts_ = ts;
     ctx.set_timestamp(ts);
     ctx.emit("out", Carriage<T>::from_msg(*msg, camera));
     if (block_) {
@@ -401,6 +438,8 @@ class Receive : public Node {
   std::optional<std::uint64_t> eos_;
   std::optional<std::chrono::steady_clock::time_point> last_alive_;  // the sender's last heartbeat
   bool had_publisher_ = false;
+  bool emitted_ = false;
+  Timestamp last_ts_ = 0;
   bool info_seen_ = false;  // the first image has been handled
   std::uint64_t cameras_so_far_ = 0;
   std::uint64_t received_ = 0, dropped_ = 0, last_seq_ = 0;

@@ -51,6 +51,8 @@ std_msgs::Header make_header(Timestamp ns, const std::string& frame_id);
 Image image_from_msg(const sensor_msgs::Image& msg);
 // The Mat's type must fit the encoding (CV_8UC3 for bgr8/rgb8, CV_8UC1 mono8, CV_16UC1 mono16).
 sensor_msgs::Image to_image_msg(const Image& image, Timestamp ts);
+// The same into `out`, reusing its pixel buffer (a stream of equal frames allocates once).
+void to_image_msg(const Image& image, Timestamp ts, sensor_msgs::Image& out);
 
 // K, D, width and height. D is read for plumb_bob and rational_polynomial (OpenCV's coefficient
 // order); all zeros, or an empty D, is "no distortion" (an empty CameraModel::distortion).
@@ -66,6 +68,8 @@ DepthImage depth_from_msg(const sensor_msgs::Image& msg);
 enum class DepthEncoding { Metres32F, Millimetres16U };
 // Metres32F: 32FC1 as it is. Millimetres16U: 16UC1, NaN / <= 0 / beyond 65.535 m -> 0.
 sensor_msgs::Image to_depth_msg(const DepthImage& depth, Timestamp ts, DepthEncoding encoding = DepthEncoding::Metres32F);
+void to_depth_msg(const DepthImage& depth, Timestamp ts, sensor_msgs::Image& out,
+                  DepthEncoding encoding = DepthEncoding::Metres32F);
 
 // ---------------------------------------------------------------- point clouds
 // Fields x y z (FLOAT32, required) and intensity (any numeric type, read as float; 0 when the

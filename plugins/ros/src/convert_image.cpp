@@ -1,4 +1,5 @@
 // Time, headers, images, camera models and depth (convert.hpp).
+#include <cstring>
 #include <cv_bridge/cv_bridge.h>
 #include <sensor_msgs/image_encodings.h>
 
@@ -82,7 +83,27 @@ Image image_from_msg(const sensor_msgs::Image& msg) {
   return out;
 }
 
+// The pixels into `out.data`, reusing its buffer when the size is the same (a stream of frames
+// then allocates, and page-faults, once).
+void fill_image_msg(const cv::Mat& mat, const std::string& encoding, const std_msgs::Header& header, sensor_msgs::Image& out) {
+  out.header = header;
+  out.height = static_cast<std::uint32_t>(mat.rows);
+  out.width = static_cast<std::uint32_t>(mat.cols);
+  out.encoding = encoding;
+  out.is_bigendian = 0;
+  const std::size_t row = static_cast<std::size_t>(mat.cols) * mat.elemSize();
+  out.step = static_cast<std::uint32_t>(row);
+  out.data.resize(row * static_cast<std::size_t>(mat.rows));
+  for (int y = 0; y < mat.rows; ++y) std::memcpy(out.data.data() + row * static_cast<std::size_t>(y), mat.ptr(y), row);
+}
+
 sensor_msgs::Image to_image_msg(const Image& image, Timestamp ts) {
+  sensor_msgs::Image msg;
+  to_image_msg(image, ts, msg);
+  return msg;
+}
+
+void to_image_msg(const Image& image, Timestamp ts, sensor_msgs::Image& out) {
   if (image.mat.empty()) throw ConvertError("Image: empty mat");
   int want = -1;
   if (image.encoding == enc::BGR8 || image.encoding == enc::RGB8) want = CV_8UC3;
@@ -92,9 +113,7 @@ sensor_msgs::Image to_image_msg(const Image& image, Timestamp ts) {
   if (image.mat.type() != want)
     throw ConvertError("Image encoding '" + image.encoding + "' does not fit a Mat of " + std::to_string(image.mat.channels()) +
                        " channel(s) of depth " + std::to_string(image.mat.depth()));
-  sensor_msgs::Image msg;
-  cv_bridge::CvImage(make_header(ts, image.frame_id), image.encoding, image.mat).toImageMsg(msg);
-  return msg;
+  fill_image_msg(image.mat, image.encoding, make_header(ts, image.frame_id), out);
 }
 
 CameraModel camera_from_info(const sensor_msgs::CameraInfo& info) {
@@ -161,10 +180,15 @@ DepthImage depth_from_msg(const sensor_msgs::Image& msg) {
 sensor_msgs::Image to_depth_msg(const DepthImage& depth, Timestamp ts, DepthEncoding encoding) {
   if (depth.depth.empty() || depth.depth.type() != CV_32FC1) throw ConvertError("DepthImage: expected a non-empty CV_32FC1 mat");
   sensor_msgs::Image msg;
-  const auto header = make_header(ts, depth.frame_id);
-  if (encoding == DepthEncoding::Metres32F) cv_bridge::CvImage(header, enc::TYPE_32FC1, depth.depth).toImageMsg(msg);
-  else cv_bridge::CvImage(header, enc::TYPE_16UC1, depth_to_millimetres(depth.depth)).toImageMsg(msg);
+  to_depth_msg(depth, ts, msg, encoding);
   return msg;
+}
+
+void to_depth_msg(const DepthImage& depth, Timestamp ts, sensor_msgs::Image& out, DepthEncoding encoding) {
+  if (depth.depth.empty() || depth.depth.type() != CV_32FC1) throw ConvertError("DepthImage: expected a non-empty CV_32FC1 mat");
+  const auto header = make_header(ts, depth.frame_id);
+  if (encoding == DepthEncoding::Metres32F) fill_image_msg(depth.depth, enc::TYPE_32FC1, header, out);
+  else fill_image_msg(depth_to_millimetres(depth.depth), enc::TYPE_16UC1, header, out);
 }
 
 }  // namespace graspflow::rosconv

@@ -27,6 +27,12 @@ if(GRASPFLOW_ROSTOPIC AND GRASPFLOW_ROSBAG AND GRASPFLOW_ROSMASTER)
                      LIBS nlohmann_json::nlohmann_json LABELS ros)
   target_include_directories(ros_processes_test PRIVATE ${_support})
   add_dependencies(ros_processes_test graspflow_ros graspflow_imgproc)
+  # The UR5 + Kinect SIFT graph in two processes (needs the cell's plugins).
+  graspflow_add_test(ros_ur5_split_test SOURCES ur5_split_test.cpp ${_support}/ros_master.cpp ${_support}/ros_peer.cpp
+                     LIBS nlohmann_json::nlohmann_json LABELS "ros;graphs")
+  target_include_directories(ros_ur5_split_test PRIVATE ${_support})
+  add_dependencies(ros_ur5_split_test graspflow_ros graspflow_sim graspflow_features graspflow_recognition
+                   graspflow_geometry graspflow_eval graspflow_arms graspflow_io)
 else()
   message(STATUS "ros plugin: node tests off (need python3-rostopic, python3-rosbag, python3-rosmaster)")
 endif()
