@@ -8,6 +8,10 @@
 //
 // The camera model is the newest CameraInfo received when the image is emitted (drivers publish
 // both with the same stamp, and the calibration does not change while a graph runs).
+#include <condition_variable>
+#include <map>
+#include <mutex>
+
 #include <image_transport/camera_common.h>
 #include <image_transport/image_transport.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -116,6 +120,11 @@ class CameraSource : public Node {
   }
 
   std::shared_ptr<RosConnection> conn_;  // first: outlives the subscriptions
+
+ protected:
+  RosConnection& conn() { return *conn_; }
+
+ private:
   SourceParams params_;
   std::string who_, info_topic_;
   bool require_info_ = true, warned_missing_ = false, warned_info_ = false;
@@ -129,21 +138,70 @@ class CameraSource : public Node {
   ros::Subscriber info_sub_;
 };
 
+// With `depth_topic`, also the depth registered to the image (an RGB-D driver such as
+// iai_kinect2's kinect2_bridge publishes image_color_rect and image_depth_rect with the same
+// stamp): one node emits both at the image's timestamp, as the simulated RGB-D camera does.
 class ImageSource : public CameraSource<ImageSource> {
  public:
   static constexpr const char* kType = "ros_image";
   static Contract describe() {
     Contract c("sensor_msgs/Image -> Image (bgr8, rgb8, mono8, mono16 as they are; other colour encodings as bgr8) with "
-               "the camera model of its CameraInfo topic; timestamp = header.stamp");
+               "the camera model of its CameraInfo topic; timestamp = header.stamp; optionally the depth registered to it");
     c.primary_output<Image>("image", "the image, frame_id = header.frame_id, camera from CameraInfo (K, D, size)");
+    c.output<DepthImage>("depth", "with depth_topic: the depth image of the same stamp (metres; the image's camera model)");
     declare_camera_params(c);
+    c.param<std::string>("depth_topic", "", "registered depth (32FC1 m or 16UC1 mm) paired with each image by stamp; \"\": none");
+    c.param<double>("pair_wait_s", 0.2, "how long an image waits for its depth; none by then: the image goes alone").range(0, 10);
     return c;
+  }
+  void start(NodeContext& ctx) override {
+    CameraSource<ImageSource>::start(ctx);
+    depth_topic_ = ctx.params().get<std::string>("depth_topic");
+    pair_wait_ = ctx.params().get<double>("pair_wait_s");
+    if (depth_topic_.empty()) return;
+    conn().check_type(depth_topic_, ros::message_traits::DataType<sensor_msgs::Image>::value(),
+                      "node '" + ctx.node_name() + "' (ros_image, depth_topic)");
+    depth_sub_ = conn().handle().subscribe<sensor_msgs::Image>(
+        depth_topic_, 8, [this](const sensor_msgs::ImageConstPtr& m) {
+          std::lock_guard<std::mutex> lock(depth_mu_);
+          depths_[rosconv::from_ros_time(m->header.stamp)] = m;
+          while (depths_.size() > 30) depths_.erase(depths_.begin());
+          depth_cv_.notify_all();
+        }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  }
+  void stop(NodeContext& ctx) override {
+    depth_sub_.shutdown();
+    CameraSource<ImageSource>::stop(ctx);
   }
   void emit(NodeContext& ctx, const sensor_msgs::Image& msg, std::optional<CameraModel> camera) {
     Image img = rosconv::image_from_msg(msg);
-    img.camera = std::move(camera);
+    img.camera = camera;
     ctx.emit("image", std::move(img));
+    if (depth_topic_.empty()) return;
+    const Timestamp ts = rosconv::from_ros_time(msg.header.stamp);
+    sensor_msgs::ImageConstPtr depth;
+    {
+      std::unique_lock<std::mutex> lock(depth_mu_);
+      depth_cv_.wait_for(lock, std::chrono::duration<double>(pair_wait_), [&] { return depths_.count(ts) > 0; });
+      if (auto it = depths_.find(ts); it != depths_.end()) depth = it->second;
+      depths_.erase(depths_.begin(), depths_.upper_bound(ts));
+    }
+    if (!depth) {
+      ctx.record("unpaired_images", 1);
+      return;
+    }
+    DepthImage d = rosconv::depth_from_msg(*depth);
+    d.camera = std::move(camera);
+    ctx.emit("depth", std::move(d));
   }
+
+ private:
+  std::string depth_topic_;
+  double pair_wait_ = 0.2;
+  ros::Subscriber depth_sub_;
+  std::mutex depth_mu_;
+  std::condition_variable depth_cv_;
+  std::map<Timestamp, sensor_msgs::ImageConstPtr> depths_;
 };
 
 class DepthSource : public CameraSource<DepthSource> {

@@ -19,6 +19,7 @@ void declare_master_timeout(Contract& c) {
 }
 
 void declare_source_params(Contract& c, const std::string& default_topic) {
+  c.waits_for_data();  // process() waits for the next message: a worker of its own
   if (default_topic.empty()) c.required_param<std::string>("topic", "the topic to subscribe to");
   else c.param<std::string>("topic", default_topic, "the topic to subscribe to");
   c.param<std::int64_t>("queue_size", 2,

@@ -14,7 +14,7 @@ find_program(GRASPFLOW_ROSBAG rosbag)
 find_program(GRASPFLOW_ROSMASTER rosmaster)
 if(GRASPFLOW_ROSTOPIC AND GRASPFLOW_ROSBAG AND GRASPFLOW_ROSMASTER)
   set(_support ${PROJECT_SOURCE_DIR}/tests/support)
-  graspflow_add_test(ros_nodes_test SOURCES sources_test.cpp sinks_test.cpp graphs_test.cpp
+  graspflow_add_test(ros_nodes_test SOURCES sources_test.cpp rgbd_test.cpp sinks_test.cpp graphs_test.cpp
                      ${_support}/ros_master.cpp ${_support}/ros_peer.cpp
                      LIBS ${PCL_COMMON_LIBRARIES} LABELS ros)
   # No roscpp here: the plugin is this process's ROS node. PCL for PointCloud.

@@ -102,5 +102,33 @@ TEST_F(Ur5Split, InterruptingTheCellProcessStopsTheArmCleanly) {
   EXPECT_EQ(main.exit_code(), 0) << main.output();
 }
 
+// The real-camera override (cells/ur5_camera_kinect2.yaml): a run's Kinect images and depth,
+// recorded and played back under kinect2_bridge's topic names, locate the cube where the
+// simulator run does.
+TEST_F(Ur5Split, Kinect2BridgeTopicsLocateTheCubeAsTheSimulatorDoes) {
+  const std::string bag = temp_path("kinect.bag");
+  std::remove(bag.c_str());
+  auto sim = cli("", "sim");
+  sim.insert(sim.end(), {"--set", "kinect.count=10", "--record", bag, "--record-port", "kinect.image", "--record-port",
+                         "kinect.depth"});
+  RosPeer& rec = peer(sim);
+  ASSERT_TRUE(rec.wait_exit(120s)) << rec.output();
+  ASSERT_EQ(rec.exit_code(), 0) << rec.output();
+  auto real = cli("", "kinect2");
+  real.insert(real.end(), {"--set", "camera=kinect2", "--set", "robot=ideal", "--set", "kinect.end_after_s=2"});
+  RosPeer& graph = peer(real);
+  const std::string from = "/graspflow/ur5_kinect_sift/kinect/";
+  // Only what the bridge publishes (--wait-for-subscribers waits for every topic played).
+  RosPeer& play = peer({"rosbag", "play", "-q", "--wait-for-subscribers", bag, "--topics", from + "image",
+                        from + "image/camera_info", from + "depth", from + "image:=/kinect2/qhd/image_color_rect",
+                        from + "image/camera_info:=/kinect2/qhd/camera_info", from + "depth:=/kinect2/qhd/image_depth_rect"});
+  ASSERT_TRUE(graph.wait_exit(60s)) << graph.output() << play.output();
+  ASSERT_EQ(graph.exit_code(), 0) << graph.output();
+  const auto a = first_located(temp_path("sim.jsonl")), b = first_located(temp_path("kinect2.jsonl"));
+  ASSERT_EQ(a.size(), 3u);
+  ASSERT_EQ(b.size(), 3u) << graph.output();
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a[static_cast<std::size_t>(i)], b[static_cast<std::size_t>(i)], 1e-4) << i;
+}
+
 }  // namespace
 }  // namespace graspflow::rostest
