@@ -77,6 +77,10 @@ std::string RosPeer::output() const {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+void RosPeer::interrupt() {
+  if (group_ > 0) kill(-group_, SIGINT);
+}
+
 void RosPeer::kill_now() {
   if (group_ <= 0) return;
   kill(-group_, SIGKILL);

@@ -26,6 +26,8 @@ class RosPeer {
   // Waits until its output contains `text`; false on timeout or when it exited without it.
   bool wait_output(const std::string& text, std::chrono::milliseconds timeout);
   void stop();
+  // SIGINT only, as Ctrl-C: the caller waits for the exit (wait_exit).
+  void interrupt();
   // SIGKILL at once: the process dies as in a crash or a power cut, with no clean shutdown.
   void kill_now();
 

@@ -95,8 +95,9 @@ TEST_F(Ur5Split, InterruptingTheCellProcessStopsTheArmCleanly) {
   RosPeer& cell = peer(cli("cell", "cell3"));
   RosPeer& echo = peer({"rostopic", "echo", "-n", "1", "/graspflow/ur5_kinect_sift/kinect/image/ack"});
   ASSERT_TRUE(echo.wait_exit(60s)) << echo.output() << cell.output();
-  cell.stop();  // SIGINT: the sources stop, the arm's stop() makes it safe, the process reports
-  EXPECT_NE(cell.exit_code(), -1) << cell.output();
+  cell.interrupt();  // Ctrl-C: the sources stop, the arm's stop() makes it safe, the process reports
+  ASSERT_TRUE(cell.wait_exit(60s)) << cell.output();
+  EXPECT_EQ(cell.exit_code(), 130) << cell.output();
   EXPECT_NE(cell.output().find("interrupted; stopped cleanly"), std::string::npos) << cell.output();
   ASSERT_TRUE(main.wait_exit(30s)) << main.output();
   EXPECT_EQ(main.exit_code(), 0) << main.output();
