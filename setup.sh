@@ -27,7 +27,8 @@ PACKAGES=(
   # the ros plugin (ROS 1 topics, tf2, rosbag, graphs across processes) and its test peers
   # (rostopic, rosbag, roslaunch's roscore)
   librosbag-dev libcv-bridge-dev libimage-transport-dev libtf2-ros-dev libsensor-msgs-dev libgeometry-msgs-dev
-  libstd-srvs-dev python3-gencpp python3-genmsg ros-message-generation python3-rostopic python3-rosbag python3-roslaunch
+  libstd-srvs-dev python3-gencpp python3-genmsg ros-message-generation ros-std-msgs
+  python3-rostopic python3-rosbag python3-roslaunch python3-sensor-msgs python3-geometry-msgs python3-tf2-msgs
 )
 JOBS=${JOBS:-$(nproc)}
 BUILD_DIR=${BUILD_DIR:-build}
