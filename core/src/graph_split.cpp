@@ -139,8 +139,21 @@ std::string edge_topic(const std::string& graph, const std::string& node, const 
   return t;
 }
 
-bool check_crossings(const GraphModel& g, const PluginRegistry& reg, const std::string& transport, DiagnosticSink& sink) {
+bool check_crossings(const GraphModel& g, const PluginRegistry& reg, const std::string& transport, bool strict,
+                     DiagnosticSink& sink) {
   bool ok = true;
+  // Without any plugin of the transport, a whole-graph check only warns once: the graph runs in
+  // one process all the same (a build without ROS).
+  if (!strict && bridged_types(reg, BridgeRole::Send, transport).empty()) {
+    for (const auto& e : g.edges)
+      if (crosses(g, e)) {
+        sink.warning(e.loc, "edge '" + e.text + "' crosses from process '" + process_of(g.nodes[e.from]) + "' to '" +
+                                process_of(g.nodes[e.to]) + "', but no plugin provides '" + transport +
+                                "' bridges (is the ros plugin built?): the graph runs only whole");
+        return true;
+      }
+    return true;
+  }
   for (const auto& e : g.edges) {
     if (!crosses(g, e)) continue;
     const std::string between = "edge '" + e.text + "' crosses from process '" + process_of(g.nodes[e.from]) +

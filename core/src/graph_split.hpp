@@ -17,7 +17,9 @@ const std::string& process_of(const NodeModel& n);
 
 // Errors at each crossing edge that cannot travel (a back edge, or a type no bridge of
 // `transport` carries). True when every crossing edge can.
-bool check_crossings(const GraphModel& g, const PluginRegistry& reg, const std::string& transport, DiagnosticSink& sink);
+// `strict` (a part is to run): also when no plugin provides the transport; else that is one warning.
+bool check_crossings(const GraphModel& g, const PluginRegistry& reg, const std::string& transport, bool strict,
+                     DiagnosticSink& sink);
 
 // The part of `g` that runs in `process`, with bridges in place of its crossing edges and only
 // the resources its nodes (and the tf sources) need. Null, with an error, when the graph has no

@@ -119,7 +119,7 @@ class Validator {
                   "graph '" + model->name + "' has no nodes");
     }
     if (!sink_.failed() && (!options_.process.empty() || options_.check_processes)) {
-      if (check_crossings(*model, reg_, options_.transport, sink_) && !options_.process.empty())
+      if (check_crossings(*model, reg_, options_.transport, !options_.process.empty(), sink_) && !options_.process.empty())
         model = split_for_process(*model, options_.process, reg_, options_.transport, sink_);
     }
     if (model && !sink_.failed() && !options_.replay_bag.empty())

@@ -108,6 +108,21 @@ TEST(Processes, CrossingEdgesThatCannotTravelAreErrorsAtTheEdge) {
       << all_diagnostics(g);
 }
 
+TEST(Processes, WithoutTheTransportAWholeGraphCheckOnlyWarns) {
+  // A build without the ros plugin: the labelled graph still loads and runs whole.
+  LoadOptions options;
+  options.check_processes = true;
+  options.transport = "carrier-pigeon";
+  const auto g = load_graph_text(kSplit, "test.yaml", test_registry(), options, graphs_dir());
+  ASSERT_TRUE(g.ok()) << all_diagnostics(g);
+  ASSERT_EQ(g.diagnostics.size(), 1u) << all_diagnostics(g);
+  EXPECT_EQ(g.diagnostics[0].severity, Diagnostic::Severity::Warning);
+  EXPECT_NE(g.diagnostics[0].message.find("no plugin provides 'carrier-pigeon' bridges"), std::string::npos);
+  // Running a part needs it.
+  options.process = "camera";
+  EXPECT_FALSE(load_graph_text(kSplit, "test.yaml", test_registry(), options, graphs_dir()).ok());
+}
+
 TEST(Processes, BadProcessLabel) {
   const auto g = load_text("nodes: {src: {type: counter, process: 'a b'}, sink: {type: record}}\nedges: [src.value -> sink.in]\n");
   ASSERT_EQ(g.diagnostics.size(), 1u) << all_diagnostics(g);
