@@ -134,6 +134,22 @@ TEST_F(Processes, ASenderThatDiesEndsTheReceivingPart) {
   EXPECT_EQ(metric(read_report(main), "lost_senders", "sum"), 1) << m.output();
 }
 
+TEST_F(Processes, TheMasterGoingAwayMidRunLosesNothing) {
+  // ROS 1's master only introduces the nodes: once connected, the parts go on without it.
+  const std::string main = temp_path("main5.json"), eval = temp_path("eval5.json");
+  RosPeer& e = part("eval", eval, {"--set", "count=600"});
+  RosPeer& m = part("main", main, {"--set", "count=600"});
+  RosPeer& c = part("camera", temp_path("cam5.json"), {"--set", "count=600"});
+  wait_for_data("/graspflow/split_blobs/centroids/blobs/ack");
+  master_.stop();
+  ASSERT_TRUE(c.wait_exit(60s)) << c.output();
+  ASSERT_TRUE(m.wait_exit(20s)) << m.output();
+  ASSERT_TRUE(e.wait_exit(20s)) << e.output();
+  EXPECT_EQ(c.exit_code(), 0) << c.output();
+  EXPECT_EQ(e.exit_code(), 0) << e.output();
+  EXPECT_EQ(metric(read_report(eval), "shape_found", "count"), 600 * 5) << e.output();
+}
+
 TEST_F(Processes, RecordThenReplayGivesTheSameResults) {
   const std::string bag = temp_path("blobs.bag"), one = temp_path("rec.json"), again = temp_path("replay.json");
   std::remove(bag.c_str());
