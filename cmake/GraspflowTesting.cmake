@@ -10,6 +10,8 @@ function(graspflow_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE graspflow_core GTest::gtest GTest::gtest_main ${T_LIBS})
+  # Helpers shared by the tests of several folders (a private master, peers, shell runs).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(${name} PRIVATE
     GRASPFLOW_TEST_PLUGIN_DIR="${GRASPFLOW_TEST_PLUGIN_DIR}"
     GRASPFLOW_BROKEN_PLUGIN_DIR="${GRASPFLOW_BROKEN_PLUGIN_DIR}"

@@ -22,9 +22,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using ToolRun = testing::ShellRun;
+using ToolRun = test_support::ShellRun;
 
-ToolRun run(const std::string& args) { return testing::shell(std::string(GRASPFLOW_CALIBRATE) + " " + args); }
+ToolRun run(const std::string& args) { return test_support::shell(std::string(GRASPFLOW_CALIBRATE) + " " + args); }
 
 std::string quoted(const std::vector<std::string>& paths) {
   std::string s;

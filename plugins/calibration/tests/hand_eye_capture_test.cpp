@@ -25,8 +25,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using graspflow::calibration::testing::ShellRun;
-ShellRun sh(const std::string& cmd) { return graspflow::calibration::testing::shell(cmd); }
+using graspflow::test_support::ShellRun;
+ShellRun sh(const std::string& cmd) { return graspflow::test_support::shell(cmd); }
 
 const std::string kGraph = std::string(GRASPFLOW_SOURCE_DIR) + "/graphs/calibration/binpick_hand_eye_sim.yaml";
 

@@ -22,8 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using graspflow::calibration::testing::ShellRun;
-ShellRun sh(const std::string& cmd) { return graspflow::calibration::testing::shell(cmd); }
+using graspflow::test_support::ShellRun;
+ShellRun sh(const std::string& cmd) { return graspflow::test_support::shell(cmd); }
 
 TEST(RigCaptureSim, TofToLabCameraExtrinsicsFromTheKeptPairsAreWithinTheBar) {
   const fs::path dir = fs::path(::testing::TempDir()) / ("graspflow_rig_capture_" + std::to_string(::getpid()));

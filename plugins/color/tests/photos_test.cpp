@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "../../calibration/tests/shell_run.hpp"  // the CLI-running helper the verb tests share
+#include "shell_run.hpp"
 
 namespace fs = std::filesystem;
-using graspflow::calibration::testing::shell;
+using graspflow::test_support::shell;
 
 namespace {
 

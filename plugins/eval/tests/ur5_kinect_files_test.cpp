@@ -15,13 +15,13 @@
 #include <string>
 #include <vector>
 
-#include "../../calibration/tests/shell_run.hpp"  // the CLI-running helper the verb tests share
+#include "shell_run.hpp"
 #include "graspflow/testing.hpp"
 #include "graspflow/types/image.hpp"
 
 namespace gf = graspflow;
 namespace fs = std::filesystem;
-using graspflow::calibration::testing::shell;
+using graspflow::test_support::shell;
 
 namespace {
 
@@ -30,21 +30,8 @@ constexpr int kFrames = 3;  // the cube rests in all of them: the ideal arm move
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
-const fs::path& work_dir() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("gf_ur5_files_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
 // The recordings and outputs of a test process go with it.
-struct RemoveWorkDir : ::testing::Environment {
-  void TearDown() override { fs::remove_all(work_dir()); }
-};
-const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new RemoveWorkDir);
+const fs::path& work_dir() { return graspflow::test_support::process_work_dir("gf_ur5_files"); }
 
 // The folder a user makes with the record graph and the camera_info copy (the two commands of the
 // setup guide); recorded once for all tests.

@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "../../calibration/tests/shell_run.hpp"  // the CLI-running helper the verb tests share
+#include "shell_run.hpp"
 
 namespace fs = std::filesystem;
-using graspflow::calibration::testing::shell;
+using graspflow::test_support::shell;
 
 namespace {
 
@@ -30,19 +30,8 @@ const fs::path kHere = fs::path(GRASPFLOW_SOURCE_DIR) / "plugins/recognition/tes
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
-const fs::path& work_dir() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("gf_recognition_photos_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-struct RemoveWorkDir : ::testing::Environment {
-  void TearDown() override { fs::remove_all(work_dir()); }
-};
-const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new RemoveWorkDir);
+// The recordings and outputs of a test process go with it.
+const fs::path& work_dir() { return graspflow::test_support::process_work_dir("gf_recognition_photos"); }
 
 bool have_samples() { return fs::exists(kSamples / "box.png"); }
 

@@ -67,51 +67,39 @@ struct Carriage {
   static std::uint64_t seq(const Msg& m) { return m.seq; }
 };
 
-template <>
-struct Carriage<Image> {
-  using Msg = sensor_msgs::Image;
-  static constexpr bool kCamera = true;
-  static void fill(Msg& m, const Image& v, Timestamp ts, std::uint64_t seq) {
-    rosconv::to_image_msg(v, ts, m);
-    m.header.seq = static_cast<std::uint32_t>(seq);
-  }
-  static Msg to_msg(const Image& v, Timestamp ts, std::uint64_t seq) {
-    Msg m;
-    fill(m, v, ts, seq);
-    return m;
-  }
-  static Image from_msg(const Msg& m, const std::optional<CameraModel>& camera) {
-    Image v = rosconv::image_from_msg(m);
-    v.camera = camera;
-    return v;
-  }
-  static std::optional<CameraModel> camera(const Image& v) { return v.camera; }
-  static const std::string& frame(const Image& v) { return v.frame_id; }
-  static std::uint64_t seq(const Msg& m) { return m.header.seq; }
-};
+// Images and depth: a sensor_msgs/Image, with the camera model on TOPIC/camera_info.
+inline void to_ros(const Image& v, Timestamp ts, sensor_msgs::Image& m) { rosconv::to_image_msg(v, ts, m); }
+inline void to_ros(const DepthImage& v, Timestamp ts, sensor_msgs::Image& m) { rosconv::to_depth_msg(v, ts, m); }
+inline void from_ros(const sensor_msgs::Image& m, Image& v) { v = rosconv::image_from_msg(m); }
+inline void from_ros(const sensor_msgs::Image& m, DepthImage& v) { v = rosconv::depth_from_msg(m); }
 
-template <>
-struct Carriage<DepthImage> {
+template <class T>
+struct ImageCarriage {
   using Msg = sensor_msgs::Image;
   static constexpr bool kCamera = true;
-  static void fill(Msg& m, const DepthImage& v, Timestamp ts, std::uint64_t seq) {
-    rosconv::to_depth_msg(v, ts, m);
+  static void fill(Msg& m, const T& v, Timestamp ts, std::uint64_t seq) {
+    to_ros(v, ts, m);
     m.header.seq = static_cast<std::uint32_t>(seq);
   }
-  static Msg to_msg(const DepthImage& v, Timestamp ts, std::uint64_t seq) {
+  static Msg to_msg(const T& v, Timestamp ts, std::uint64_t seq) {
     Msg m;
     fill(m, v, ts, seq);
     return m;
   }
-  static DepthImage from_msg(const Msg& m, const std::optional<CameraModel>& camera) {
-    DepthImage v = rosconv::depth_from_msg(m);
+  static T from_msg(const Msg& m, const std::optional<CameraModel>& camera) {
+    T v;
+    from_ros(m, v);
     v.camera = camera;
     return v;
   }
-  static std::optional<CameraModel> camera(const DepthImage& v) { return v.camera; }
-  static const std::string& frame(const DepthImage& v) { return v.frame_id; }
+  static std::optional<CameraModel> camera(const T& v) { return v.camera; }
+  static const std::string& frame(const T& v) { return v.frame_id; }
   static std::uint64_t seq(const Msg& m) { return m.header.seq; }
 };
+template <>
+struct Carriage<Image> : ImageCarriage<Image> {};
+template <>
+struct Carriage<DepthImage> : ImageCarriage<DepthImage> {};
 
 template <>
 struct Carriage<PointCloud> {
@@ -332,7 +320,6 @@ class Receive : public Node {
       while (queue_in_.empty()) {
         if (ctx.stop_requested()) return ctx.close();
         if (eos_ && (received_ + dropped_ >= *eos_ || seconds_since(last_data) > 1.0)) return ctx.close();
-        had_publisher_ = had_publisher_ || last_alive_.has_value();
         if (last_alive_ && !eos_ && seconds_since(*last_alive_) > p.get<double>("lost_after_s")) {
           ctx.log(LogLevel::Error, "sender of topic '" + topic_ + "' lost before the end of its stream (after " +
                                        std::to_string(received_) + " messages): this part of the graph ends");
@@ -340,7 +327,7 @@ class Receive : public Node {
           return ctx.close();
         }
         const double timeout = p.get<double>("timeout_s");
-        if (!had_publisher_ && timeout > 0 && seconds_since(started_) > timeout)
+        if (!last_alive_ && timeout > 0 && seconds_since(started_) > timeout)
           throw std::runtime_error("nothing published on topic '" + topic_ + "' within " + std::to_string(timeout) +
                                    " s (master " + conn_->master_uri() + "): start the process that sends it (graspflow run GRAPH --process NAME)");
         cv_.wait_for(lock, std::chrono::milliseconds(20));
@@ -437,7 +424,6 @@ class Receive : public Node {
   std::map<Timestamp, CameraModel> infos_;
   std::optional<std::uint64_t> eos_;
   std::optional<std::chrono::steady_clock::time_point> last_alive_;  // the sender's last heartbeat
-  bool had_publisher_ = false;
   bool emitted_ = false;
   Timestamp last_ts_ = 0;
   bool info_seen_ = false;  // the first image has been handled

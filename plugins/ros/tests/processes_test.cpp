@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "ros_fixture.hpp"
+#include "shell_run.hpp"
 
 namespace graspflow::rostest {
 namespace {
@@ -45,15 +46,12 @@ class Processes : public RosTest {
     std::string cmd = std::string(GRASPFLOW_CLI) + " --plugin-path " + GRASPFLOW_PLUGIN_DIR + " run " + kGraph +
                       " -q --report " + report;
     for (const auto& e : extra) cmd += " " + e;
-    return cmd + " 2>&1";
+    return cmd;
   }
   static int shell(const std::string& cmd, std::string& out) {
-    out.clear();
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return -1;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) out += buf;
-    return pclose(p);
+    const auto r = test_support::shell(cmd);
+    out = r.output;
+    return r.status;
   }
 };
 
@@ -156,7 +154,7 @@ TEST_F(Processes, RecordThenReplayGivesTheSameResults) {
   std::string out;
   ASSERT_EQ(shell(whole_run({"--record", bag, "--set", "count=10"}, one), out), 0) << out;
   // rosbag reads it: every edge's topic, with the camera's 40 frames.
-  ASSERT_EQ(shell("rosbag info " + bag + " 2>&1", out), 0) << out;
+  ASSERT_EQ(shell("rosbag info " + bag, out), 0) << out;
   EXPECT_NE(out.find("/graspflow/split_blobs/camera/image"), std::string::npos) << out;
   EXPECT_NE(out.find("/graspflow/split_blobs/centroids/blobs"), std::string::npos) << out;
   EXPECT_NE(out.find("sensor_msgs/Image"), std::string::npos) << out;
@@ -164,7 +162,7 @@ TEST_F(Processes, RecordThenReplayGivesTheSameResults) {
   EXPECT_NE(out.find("10 msgs"), std::string::npos) << out;
   // The replay has no synthetic camera: its frames come from the bag, with their timestamps.
   const std::string replay = std::string(GRASPFLOW_CLI) + " --plugin-path " + GRASPFLOW_PLUGIN_DIR + " replay " + bag + " " +
-                             kGraph + " -q --report " + again + " 2>&1";
+                             kGraph + " -q --report " + again;
   ASSERT_EQ(shell(replay, out), 0) << out;
   const auto a = read_report(one), b = read_report(again);
   EXPECT_EQ(metric(b, "shape_found", "count"), metric(a, "shape_found", "count"));
@@ -179,7 +177,7 @@ TEST_F(Processes, ReplayOfABagWithoutTheSourceNamesWhatItHas) {
   std::string out;
   ASSERT_EQ(shell(whole_run({"--record", bag, "--record-port", "camera.truth"}, temp_path("p.json")), out), 0) << out;
   const std::string replay = std::string(GRASPFLOW_CLI) + " --plugin-path " + GRASPFLOW_PLUGIN_DIR + " replay " + bag + " " +
-                             kGraph + " -q 2>&1";
+                             kGraph + " -q";
   EXPECT_NE(shell(replay, out), 0);
   EXPECT_NE(out.find("has no topic '/graspflow/split_blobs/camera/image' (it has: /graspflow/split_blobs/camera/truth)"),
             std::string::npos)
