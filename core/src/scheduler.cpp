@@ -181,10 +181,22 @@ class Scheduler {
         continue;
       }
       Task task;
-      if (!aborting_ && pick(task)) {
+      bool wake = false;
+      if (!handoff_.empty()) {
+        task = std::move(handoff_.front());
+        handoff_.pop_front();
+        if (aborting_) {  // picked before the run failed: dropped untouched
+          task.node->running = false;
+          --running_;
+          continue;
+        }
+      } else if (!aborting_ && pick(task)) {
         ++running_;
-        if (idle_ > 0) cv_.notify_one();
+      }
+      if (task.node) {
+        wake = !aborting_ && hand_off_more(*task.node);
         lk.unlock();
+        if (wake) cv_.notify_one();  // after unlocking: the woken worker wants the lock at once
         execute(task);
         lk.lock();
         complete(task);
@@ -202,16 +214,44 @@ class Scheduler {
       }
       ++idle_;
       if (caller) {
-        cv_.wait_for(lk, std::chrono::milliseconds(50));
+        cv_.wait_for(lk, kIdleWait);
         if (opt_.on_progress && Clock::now() - last_progress > std::chrono::milliseconds(250)) {
           last_progress = Clock::now();
           opt_.on_progress(frames_, std::chrono::duration<double>(Clock::now() - started_at_).count());
         }
       } else {
-        cv_.wait(lk);
+        cv_.wait_for(lk, kIdleWait);
       }
       --idle_;
     }
+  }
+
+  // What a worker does beside taking its own task `now`: the next ready invocation, if any, is
+  // picked for another worker, which is woken for it (true) — idle workers are woken for work
+  // that is there, and each passes the next one on the same way. A node is "short" once its
+  // last kShortRuns invocations each took less than kShortTaskNs: waking a thread costs more
+  // than that (on a 2-core machine 0.1-0.3 ms of a cross-process image edge's 0.5-0.8 ms,
+  // tests/bench/ros_edge_bench). When `now` is short, the next task is kept for this worker, to
+  // run after it; a further one is kept too when it is short, and gets a woken worker when not.
+  // Should `now` block after all, an idle worker takes the kept tasks when its wait times out
+  // (kIdleWait).
+  static constexpr double kShortTaskNs = 250e3;
+  static constexpr auto kIdleWait = std::chrono::milliseconds(50);
+  static constexpr int kShortRuns = 8;
+  static bool is_short(const NodeRt& n) { return n.short_runs >= kShortRuns; }
+  bool hand_off_more(const NodeRt& now) {
+    auto woken_for = [&] { return static_cast<int>(std::count_if(handoff_.begin(), handoff_.end(), [](const Task& t) { return !t.kept; })); };
+    for (int k = 0; k < 2; ++k) {
+      if (idle_ <= woken_for()) return false;  // every idle worker has a task coming
+      Task next;
+      if (!pick(next)) return false;
+      ++running_;
+      next.kept = is_short(now) && (k == 0 || is_short(*next.node));
+      const bool kept = next.kept;
+      handoff_.push_back(std::move(next));
+      if (!kept) return true;
+    }
+    return false;
   }
 
   void poll_interrupt() {
@@ -375,6 +415,7 @@ class Scheduler {
     ++n.invocations;
     if (task.skip) ++n.skipped;
     else n.latency.add(task.latency_ns);
+    n.short_runs = task.latency_ns < kShortTaskNs ? n.short_runs + 1 : 0;
     merge_metrics(task.metrics);
     if (!task.error.empty()) {
       ++n.errors;
@@ -494,6 +535,7 @@ class Scheduler {
   std::string failed_;
   std::int64_t frames_ = 0;
   std::vector<NodeRt*> ended_;  // finished nodes whose inputs_ended() is due
+  std::deque<Task> handoff_;     // picked for an idle worker (hand_off_more)
   std::int64_t finished_count_ = 0;
   std::map<std::string, MetricStats> metrics_;
   Histogram e2e_;

@@ -102,6 +102,7 @@ struct Task {
   std::vector<Packet> outputs;  // per output port, filled by emit()
   Tickets tickets;
   bool skip = false;  // a required input is empty: process() is not called
+  bool kept = false;  // handed off to the worker that picked it, no other woken for it (hand_off_more)
   bool closed = false;
   std::string error;
   double latency_ns = 0;
@@ -119,6 +120,7 @@ struct NodeRt {
   bool source = false, sink = false;
   bool running = false, finished = false, started = false;
   std::int64_t invocations = 0, produced = 0, errors = 0, skipped = 0;
+  int short_runs = 0;  // invocations in a row shorter than kShortTaskNs (scheduler.cpp: hand_off_more)
   std::shared_ptr<std::atomic<int>> in_flight = std::make_shared<std::atomic<int>>(0);
   std::vector<Packet> held;  // sync latest: last value per input
   bool fired_before = false;

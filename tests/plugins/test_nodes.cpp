@@ -1,11 +1,16 @@
 // Node types for the framework's own tests (loader, scheduler, CLI). Built as a real plugin
 // library into build/lib/graspflow/test-plugins, so the tests go through the real loader.
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "graspflow/plugin.hpp"
 #include "graspflow/types/image.hpp"
@@ -426,6 +431,48 @@ class IntBridge : public gf::Node {
   }
 };
 
+// Two nodes of one graph that meet: `signal` counts its invocations under `name`; `wait`, at its
+// invocation `at`, waits (at most timeout_ms) until the signal side has run more than `at` times
+// and records how long as rendezvous_waited_ms. For the scheduler test of a short node that
+// blocks after all while work it depends on waits for a worker.
+class Rendezvous : public gf::Node {
+ public:
+  static gf::Contract describe() {
+    gf::Contract c("test: waits, at one invocation, for another node's invocations");
+    c.input<std::int64_t>("in", "value");
+    c.output<std::int64_t>("out", "in");
+    c.param<std::string>("name", "r", "the meeting's name");
+    c.param<std::string>("role", "signal", "signal or wait").one_of({"signal", "wait"});
+    c.param<std::int64_t>("at", 0, "the invocation of `wait` that waits").at_least(0);
+    c.param<double>("timeout_ms", 5000.0, "longest wait").at_least(0);
+    return c;
+  }
+  void process(gf::NodeContext& ctx) override {
+    const auto& p = ctx.params();
+    auto& count = counter(p.get<std::string>("name"));
+    if (p.get<std::string>("role") == "signal") {
+      ++count;
+    } else if (ctx.invocation() == p.get<std::int64_t>("at")) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto limit = std::chrono::duration<double, std::milli>(p.get<double>("timeout_ms"));
+      while (count.load() <= p.get<std::int64_t>("at") && std::chrono::steady_clock::now() - t0 < limit)
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      ctx.record("rendezvous_waited_ms", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    ctx.emit<std::int64_t>("out", ctx.in<std::int64_t>("in"));
+  }
+
+ private:
+  static std::atomic<std::int64_t>& counter(const std::string& name) {
+    static std::mutex mu;
+    static std::map<std::string, std::unique_ptr<std::atomic<std::int64_t>>> all;
+    std::lock_guard<std::mutex> lock(mu);
+    auto& c = all[name];
+    if (!c) c = std::make_unique<std::atomic<std::int64_t>>(0);
+    return *c;
+  }
+};
+
 // For the cross-process edge benchmark: images stamped with the wall clock (ns since the epoch),
 // optionally paced, and a sink that records how old each one is when it arrives.
 class WallClockImages : public gf::Node {
@@ -437,13 +484,19 @@ class WallClockImages : public gf::Node {
     c.param<std::int64_t>("width", 640, "pixels").range(1, 8192);
     c.param<std::int64_t>("height", 480, "pixels").range(1, 8192);
     c.param<double>("period_ms", 0.0, "pause between images; 0: as fast as the graph takes them").at_least(0);
+    c.param<std::int64_t>("start_ns", 0, "when > 0: image i goes at this system-clock time + i x period_ms (a schedule "
+                                         "another process can share)").at_least(0);
     return c;
   }
   void process(gf::NodeContext& ctx) override {
     const auto& p = ctx.params();
     if (ctx.invocation() >= p.get<std::int64_t>("count")) return ctx.close();
-    if (p.get<double>("period_ms") > 0 && ctx.invocation() > 0)
-      std::this_thread::sleep_for(std::chrono::microseconds(static_cast<std::int64_t>(p.get<double>("period_ms") * 1000)));
+    const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(p.get<double>("period_ms") * 1e6));
+    if (const auto start = p.get<std::int64_t>("start_ns"); start > 0)
+      std::this_thread::sleep_until(std::chrono::system_clock::time_point(std::chrono::duration_cast<std::chrono::system_clock::duration>(
+          std::chrono::nanoseconds(start) + period * ctx.invocation())));
+    else if (period.count() > 0 && ctx.invocation() > 0)
+      std::this_thread::sleep_for(period);
     if (mat_.empty()) mat_ = cv::Mat(p.get<int>("height"), p.get<int>("width"), CV_8UC3, cv::Scalar(90, 120, 150));
     ctx.set_timestamp(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
     gf::Image img;
@@ -460,13 +513,26 @@ class WallClockLatency : public gf::Node {
   static gf::Contract describe() {
     gf::Contract c("bench sink: records latency_ms (system clock now - the image's timestamp) and arrival_s");
     c.input<gf::Image>("image", "an image from wall_clock_images");
+    c.param<std::string>("file", "", "when set: every frame's latency in ms, one per line, written at the end");
     return c;
   }
   void process(gf::NodeContext& ctx) override {
     const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-    ctx.record("latency_ms", static_cast<double>(now - ctx.timestamp()) * 1e-6);
+    const double ms = static_cast<double>(now - ctx.timestamp()) * 1e-6;
+    ctx.record("latency_ms", ms);
     ctx.record("arrival_s", static_cast<double>(now % 1000000000000LL) * 1e-9);
+    latency_.push_back(ms);
   }
+  void stop(gf::NodeContext& ctx) override {
+    const auto file = ctx.params().get<std::string>("file");
+    if (file.empty()) return;
+    std::ofstream out(file);
+    for (double ms : latency_) out << ms << "\n";
+    if (!out) throw std::runtime_error("cannot write '" + file + "'");
+  }
+
+ private:
+  std::vector<double> latency_;
 };
 
 }  // namespace
@@ -477,7 +543,7 @@ GRASPFLOW_PLUGIN("test_nodes", "1.0.0", GRASPFLOW_NODE(Counter, "counter"), GRAS
                  GRASPFLOW_NODE(Configurable, "configurable"), GRASPFLOW_NODE(ImageSource, "image_source"),
                  GRASPFLOW_NODE(ImageSink, "image_sink"), GRASPFLOW_NODE(WrongType, "wrong_type"),
                  GRASPFLOW_NODE(Maybe, "maybe"), GRASPFLOW_NODE(StoreUser, "store_user"), GRASPFLOW_NODE(Chatter, "chatter"),
-                 GRASPFLOW_NODE(FrameProbe, "frame_probe"), GRASPFLOW_NODE(WallClockImages, "wall_clock_images"),
+                 GRASPFLOW_NODE(FrameProbe, "frame_probe"), GRASPFLOW_NODE(Rendezvous, "rendezvous"), GRASPFLOW_NODE(WallClockImages, "wall_clock_images"),
                  GRASPFLOW_NODE(WallClockLatency, "wall_clock_latency"),
                  GRASPFLOW_NODE(IntBridge<gf::BridgeRole::Send>, "test_send_int"),
                  GRASPFLOW_NODE(IntBridge<gf::BridgeRole::Receive>, "test_receive_int"), GRASPFLOW_RESOURCE(StoreResource, "store"),

@@ -1,5 +1,6 @@
 // Scheduler behaviour: data flow, synchronisation policies, queues, back edges, errors, stopping.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <atomic>
 #include <chrono>
@@ -426,6 +427,64 @@ edges: [src.value -> a.in, src.value -> b.in, a.out -> join.a, b.out -> join.b, 
   ASSERT_TRUE(r.ok) << r.error;
   const double busy_s = (r.report.nodes.at("a").latency.mean_ms * 20 + r.report.nodes.at("b").latency.mean_ms * 20) / 1e3;
   EXPECT_GT(busy_s, r.report.wall_s * 1.2) << "branches did not overlap";
+}
+
+
+// Workers and short nodes (scheduler.cpp: hand_off_more). A node that has been short for a while
+// gets the next ready task kept for its own worker rather than another worker woken for it; if
+// it then blocks after all, an idle worker takes the waiting task within its idle wait (50 ms).
+// Here one source feeds `w` and `sig`: when a worker takes w's frame, sig's of the same frame is
+// the task kept for it, and at its 21st call `w` waits for that very task to run. It must come
+// quickly, not when `w` gives up (5 s). Both declaration orders, so either node goes first.
+TEST(Scheduler, AShortNodeThatBlocksDoesNotHoldBackWhatItWaitsFor) {
+  for (int threads : {2, 3}) {
+    for (bool wait_first : {true, false}) {
+      const std::string name = "hostage" + std::to_string(threads) + (wait_first ? "w" : "s");
+      const std::string w = "  w: {type: rendezvous, params: {name: " + name + ", role: wait, at: 20}}\n";
+      const std::string sig = "  sig: {type: rendezvous, params: {name: " + name + ", role: signal}}\n";
+      const auto r = run(R"(
+graph: hostage
+nodes:
+  src: {type: counter, params: {count: 40}}
+)" + (wait_first ? w + sig : sig + w) + R"(  r1: {type: record}
+  r2: {type: record}
+edges: [src.value -> w.in, src.value -> sig.in, w.out -> r1.in, sig.out -> r2.in]
+)",
+                         threads);
+      ASSERT_TRUE(r.ok) << r.error;
+      EXPECT_LT(metric(r, "rendezvous_waited_ms").max, 1000) << threads << " threads";
+      EXPECT_EQ(r.report.nodes.at("sig").latency.count, 40);
+    }
+  }
+}
+
+// Idle workers are woken for work that is there, and not for short tasks one worker can run in a
+// row: a chain of short nodes with 4 threads switches threads (voluntary context switches of the
+// process, a count, not a time) far fewer times than it has invocations. Waking a worker on every
+// pick, as the scheduler did, made it about one switch per invocation.
+TEST(Scheduler, ShortNodesDoNotWakeIdleWorkersForEveryInvocation) {
+  const char* chain = R"(
+graph: short_chain
+nodes:
+  src: {type: counter, params: {count: 3000}}
+  a: {type: affine, params: {factor: 2}}
+  b: {type: affine, params: {factor: 3}}
+  rec: {type: record}
+edges: [src.value -> a.in, a.out -> b.in, b.out -> rec.in]
+)";
+  auto switches = [] {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_nvcsw;
+  };
+  const long before = switches();
+  const auto r = run(chain, 4);
+  const long used = switches() - before;
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(metric(r, "value").count, 3000);
+  const long invocations = 4 * 3000;
+  // Release: ~25; under TSan (slower locks, so contention) ~2 200; waking on every pick: ~10 000.
+  EXPECT_LT(used, invocations / 4) << used << " voluntary context switches for " << invocations << " invocations";
 }
 
 }  // namespace
