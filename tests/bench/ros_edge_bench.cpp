@@ -1,10 +1,12 @@
 // A 640x480 bgr8 image edge between two processes of a graph (ros_edge.yaml: the ros plugin's
 // sender and receiver) against a plain roscpp publisher / subscriber pair sending the same images
 // on the same private master, in one run: latency (receive time - stamp, system clock) at a paced
-// 100 Hz, and throughput unpaced. Each configuration runs `--repeat` times, alternating, and the
-// table gives every ratio, so one can see whether they are stable.
+// 100 Hz (mean of all frames, mean after the first 10 (`steady`), median), and throughput
+// unpaced. Each configuration runs `--repeat` times, alternating, and the table gives every
+// ratio, so one can see whether they are stable.
 //
 //   build/bin/ros_edge_bench [--frames 300] [--repeat 3]
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <sys/wait.h>
@@ -14,6 +16,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -28,14 +31,39 @@ std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+// Per-frame latencies, summarised. The first kWarmUp frames (connections settling, first
+// allocations) are left out of `steady`; `mean` and `max` include them.
+constexpr std::size_t kWarmUp = 10;
 struct Result {
-  double latency_mean_ms = 0, latency_max_ms = 0, fps = 0;
+  double mean_ms = 0, steady_ms = 0, p50_ms = 0, p99_ms = 0, max_ms = 0, fps = 0;
   int received = 0;
 };
 
+void summarise(std::vector<double> lat, Result& r) {
+  r.received = static_cast<int>(lat.size());
+  if (lat.empty()) return;
+  double sum = 0, steady = 0;
+  for (std::size_t i = 0; i < lat.size(); ++i) {
+    sum += lat[i];
+    if (i >= kWarmUp) steady += lat[i];
+  }
+  r.mean_ms = sum / static_cast<double>(lat.size());
+  r.steady_ms = lat.size() > kWarmUp ? steady / static_cast<double>(lat.size() - kWarmUp) : r.mean_ms;
+  std::sort(lat.begin(), lat.end());
+  r.p50_ms = lat[lat.size() / 2];
+  r.p99_ms = lat[std::min(lat.size() - 1, lat.size() * 99 / 100)];
+  r.max_ms = lat.back();
+}
+
 // --plain-pub N PERIOD_MS / --plain-sub N OUT: one side of the plain pair (a process each, as
 // the graph's two parts are).
-int plain_pub(int n, double period_ms) {
+// Paced: image i goes at start_ns + i x period (system clock), a schedule shared with the graph.
+void sleep_until_ns(std::int64_t t) {
+  std::this_thread::sleep_until(std::chrono::system_clock::time_point(
+      std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::nanoseconds(t))));
+}
+
+int plain_pub(int n, double period_ms, std::int64_t start_ns) {
   ros::init(ros::M_string(), "plain_pub", ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
   ros::NodeHandle nh;
   // Queues of all the frames: lossless, as the graph's `block` edge is.
@@ -45,7 +73,7 @@ int plain_pub(int n, double period_ms) {
   img.width = 640, img.height = 480, img.encoding = "bgr8", img.step = 640 * 3;
   img.data.assign(640 * 480 * 3, 120);
   for (int i = 0; i < n && ros::ok(); ++i) {
-    if (period_ms > 0 && i > 0) std::this_thread::sleep_for(std::chrono::microseconds(static_cast<int>(period_ms * 1000)));
+    if (start_ns > 0) sleep_until_ns(start_ns + static_cast<std::int64_t>(period_ms * 1e6) * i);
     img.header.stamp.fromNSec(static_cast<std::uint64_t>(now_ns()));
     img.header.seq = static_cast<std::uint32_t>(i);
     pub.publish(img);
@@ -68,7 +96,7 @@ int plain_sub(int n, const std::string& out) {
   }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   const auto t0 = std::chrono::steady_clock::now();
   while (ros::ok() && static_cast<int>(latency.size()) < n && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-    ros::spinOnce(), std::this_thread::sleep_for(std::chrono::microseconds(100));
+    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.1));  // ros::spin(), until it has them all
   sub.shutdown();
   nlohmann::json j;
   j["latency"] = latency;
@@ -95,50 +123,64 @@ int wait_for(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-Result plain(const std::string& self, int n, double period_ms, const std::string& tmp) {
+// One side of the comparison, started; collect() waits for it and reads what it measured.
+struct Run {
+  std::vector<pid_t> pids;
+  std::function<Result()> read;
+  Result collect() {
+    for (pid_t p : pids) wait_for(p);
+    return read();
+  }
+};
+
+Run plain(const std::string& self, int n, double period_ms, std::int64_t start_ns, const std::string& tmp) {
   const std::string out = tmp + "/plain.json";
-  const pid_t sub = spawn({self, "--plain-sub", std::to_string(n), out});
-  const pid_t pub = spawn({self, "--plain-pub", std::to_string(n), std::to_string(period_ms)});
-  wait_for(pub);
-  wait_for(sub);
-  nlohmann::json j;
-  std::ifstream(out) >> j;
-  Result r;
-  const auto lat = j["latency"].get<std::vector<double>>();
-  const auto arr = j["arrival"].get<std::vector<double>>();
-  r.received = static_cast<int>(lat.size());
-  for (double l : lat) r.latency_mean_ms += l / std::max<std::size_t>(1, lat.size()), r.latency_max_ms = std::max(r.latency_max_ms, l);
-  if (arr.size() > 1) r.fps = static_cast<double>(arr.size() - 1) / (arr.back() - arr.front());
-  return r;
+  Run run;
+  run.pids.push_back(spawn({self, "--plain-sub", std::to_string(n), out}));
+  run.pids.push_back(spawn({self, "--plain-pub", std::to_string(n), std::to_string(period_ms), std::to_string(start_ns)}));
+  run.read = [out] {
+    nlohmann::json j;
+    std::ifstream(out) >> j;
+    Result r;
+    const auto arr = j["arrival"].get<std::vector<double>>();
+    summarise(j["latency"].get<std::vector<double>>(), r);
+    if (arr.size() > 1) r.fps = static_cast<double>(arr.size() - 1) / (arr.back() - arr.front());
+    return r;
+  };
+  return run;
 }
 
-Result graph(int n, double period_ms, const std::string& tmp) {
-  const std::string report = tmp + "/sink.json";
+Run graph(int n, double period_ms, std::int64_t start_ns, const std::string& tmp) {
+  const std::string report = tmp + "/sink.json", lat_file = tmp + "/sink_latency.txt";
   auto part = [&](const std::string& process, const std::string& rep) {
     return spawn({GRASPFLOW_CLI, "--plugin-path", GRASPFLOW_PLUGIN_DIR, "--plugin-path", GRASPFLOW_TEST_PLUGIN_DIR, "run",
                   GRASPFLOW_SOURCE_DIR "/tests/bench/ros_edge.yaml", "-q", "--process", process, "--report", rep,
-                  "--set", "count=" + std::to_string(n), "--set", "period_ms=" + std::to_string(period_ms)});
+                  "--set", "count=" + std::to_string(n), "--set", "period_ms=" + std::to_string(period_ms),
+                  "--set", "start_ns=" + std::to_string(start_ns), "--set", "latency_file=" + lat_file});
   };
-  const pid_t sink = part("sink", report);
-  const pid_t cam = part("camera", tmp + "/camera.json");
-  wait_for(cam);
-  wait_for(sink);
-  nlohmann::json j;
-  std::ifstream(report) >> j;
-  Result r;
-  const auto& m = j["metrics"];
-  r.received = m["latency_ms"]["count"].get<int>();
-  r.latency_mean_ms = m["latency_ms"]["mean"].get<double>();
-  r.latency_max_ms = m["latency_ms"]["max"].get<double>();
-  const double span = m["arrival_s"]["max"].get<double>() - m["arrival_s"]["min"].get<double>();
-  if (r.received > 1 && span > 0) r.fps = (r.received - 1) / span;
-  return r;
+  Run run;
+  run.pids.push_back(part("sink", report));
+  run.pids.push_back(part("camera", tmp + "/camera.json"));
+  run.read = [report, lat_file] {
+    nlohmann::json j;
+    std::ifstream(report) >> j;
+    std::vector<double> lat;
+    std::ifstream in(lat_file);
+    for (double v; in >> v;) lat.push_back(v);
+    Result r;
+    summarise(lat, r);
+    const auto& m = j["metrics"];
+    const double span = m["arrival_s"]["max"].get<double>() - m["arrival_s"]["min"].get<double>();
+    if (r.received > 1 && span > 0) r.fps = (r.received - 1) / span;
+    return r;
+  };
+  return run;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 4 && std::string(argv[1]) == "--plain-pub") return plain_pub(std::stoi(argv[2]), std::stod(argv[3]));
+  if (argc >= 5 && std::string(argv[1]) == "--plain-pub") return plain_pub(std::stoi(argv[2]), std::stod(argv[3]), std::stoll(argv[4]));
   if (argc >= 4 && std::string(argv[1]) == "--plain-sub") return plain_sub(std::stoi(argv[2]), argv[3]);
   int frames = 300, repeat = 3;
   for (int i = 1; i + 1 < argc; ++i) {
@@ -152,27 +194,43 @@ int main(int argc, char** argv) {
     return 1;
   }
   const std::string self = argv[0], tmp = master.home();
-  std::printf("%-22s %4s %9s %9s %9s %9s %9s %7s\n", "640x480 bgr8 edge", "run", "received", "lat ms", "max ms",
-              "plain ms", "ratio", "");
-  std::vector<double> lat_ratio, fps_ratio;
+  std::printf("%-20s %3s %9s | %27s | %27s | %s\n", "640x480 bgr8 edge", "run", "received", "graph ms: mean steady p50",
+              "plain ms: mean steady p50", "ratio: mean steady p50");
+  std::vector<double> mean_ratio, steady_ratio, p50_ratio, fps_ratio;
+  bool lost = false;
   for (int k = 0; k < repeat; ++k) {
-    // Latency at 100 Hz: the link is not saturated, each image travels alone.
-    const Result p = plain(self, frames, 10.0, tmp), g = graph(frames, 10.0, tmp);
-    lat_ratio.push_back(g.latency_mean_ms / p.latency_mean_ms);
-    std::printf("%-22s %4d %4d/%-4d %9.3f %9.2f %9.3f %8.2fx\n", "latency, 100 Hz", k + 1, g.received, p.received,
-                g.latency_mean_ms, g.latency_max_ms, p.latency_mean_ms, lat_ratio.back());
+    // Latency at 100 Hz, both at once on one schedule, the graph's images half a period after the
+    // plain pair's: each image travels alone (a transfer takes about 1 ms of the 10), and both
+    // meet the same state of the machine, which on a shared 2-core machine varies from run to
+    // run by more than the difference measured. The first image goes 4 s after the start, when
+    // both have connected.
+    const std::int64_t start = now_ns() + 4'000'000'000LL;
+    Run plain_run = plain(self, frames, 10.0, start, tmp), graph_run = graph(frames, 10.0, start + 5'000'000, tmp);
+    const Result p = plain_run.collect(), g = graph_run.collect();
+    mean_ratio.push_back(g.mean_ms / p.mean_ms);
+    steady_ratio.push_back(g.steady_ms / p.steady_ms);
+    p50_ratio.push_back(g.p50_ms / p.p50_ms);
+    std::printf("%-20s %3d %4d/%-4d | %8.3f %8.3f %8.3f  | %8.3f %8.3f %8.3f  | %5.2fx %5.2fx %5.2fx   (graph max %.1f, p99 %.2f; plain max %.1f, p99 %.2f)\n",
+                "latency, 100 Hz", k + 1, g.received, p.received, g.mean_ms, g.steady_ms, g.p50_ms, p.mean_ms, p.steady_ms,
+                p.p50_ms, mean_ratio.back(), steady_ratio.back(), p50_ratio.back(), g.max_ms, g.p99_ms, p.max_ms, p.p99_ms);
     // Throughput unpaced, both lossless: the graph's edge with `block`, the plain pair with queues
     // of every frame.
-    const Result pt = plain(self, frames, 0.0, tmp), gt = graph(frames, 0.0, tmp);
+    const Result pt = plain(self, frames, 0.0, 0, tmp).collect(), gt = graph(frames, 0.0, 0, tmp).collect();
     fps_ratio.push_back(gt.fps / pt.fps);
-    std::printf("%-22s %4d %4d/%-4d %9.1f %9s %9.1f %8.2fx  (frames/s)\n", "throughput, unpaced", k + 1, gt.received,
-                pt.received, gt.fps, "", pt.fps, fps_ratio.back());
+    for (const Result* r : {&p, &g, &pt, &gt}) lost = lost || r->received != frames;
+    std::printf("%-20s %3d %4d/%-4d | %17.1f f/s | %17.1f f/s | %5.2fx\n", "throughput, unpaced", k + 1, gt.received,
+                pt.received, gt.fps, pt.fps, fps_ratio.back());
   }
-  std::sort(lat_ratio.begin(), lat_ratio.end());
-  std::sort(fps_ratio.begin(), fps_ratio.end());
-  std::printf("median latency ratio (graph / plain roscpp pair): %.2fx (target <= 1.2x), range %.2f-%.2f\n",
-              lat_ratio[lat_ratio.size() / 2], lat_ratio.front(), lat_ratio.back());
-  std::printf("median throughput ratio (graph / plain): %.2fx, range %.2f-%.2f\n", fps_ratio[fps_ratio.size() / 2],
-              fps_ratio.front(), fps_ratio.back());
-  return 0;
+  // Both edges are lossless (`block`, and queues of every frame): a missing frame is a failure.
+  if (lost) std::printf("FAILED: frames were lost (see received)\n");
+  auto range = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    char b[64];
+    std::snprintf(b, sizeof b, "%.2fx (range %.2f-%.2f)", v[v.size() / 2], v.front(), v.back());
+    return std::string(b);
+  };
+  std::printf("latency ratio, graph / plain roscpp pair (target <= 1.2x), median over runs: mean %s, steady %s, p50 %s\n",
+              range(mean_ratio).c_str(), range(steady_ratio).c_str(), range(p50_ratio).c_str());
+  std::printf("throughput ratio, graph / plain, median over runs: %s\n", range(fps_ratio).c_str());
+  return lost ? 1 : 0;
 }

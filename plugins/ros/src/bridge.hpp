@@ -23,6 +23,7 @@
 // receiver disappears logs it, records `lost_receivers`, and stops waiting for it.
 #pragma once
 
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <std_msgs/UInt64.h>
@@ -39,6 +40,7 @@
 #include "convert.hpp"
 #include "graspflow/plugin.hpp"
 #include "graspflow/types/point_cloud.hpp"
+#include "image_wire.hpp"
 #include "packet_codec.hpp"
 #include <graspflow_msgs/Packet.h>
 
@@ -47,7 +49,9 @@ namespace graspflow::ros_bridge {
 // How a type travels. The default: a graspflow_msgs/Packet with the type's bytes.
 template <class T>
 struct Carriage {
-  using Msg = graspflow_msgs::Packet;
+  using Msg = graspflow_msgs::Packet;  // in bags
+  using Out = Msg;                     // published by a sender
+  using In = Msg;                      // taken by a receiver
   static constexpr bool kCamera = false;
   static void fill(Msg& m, const T& v, Timestamp ts, std::uint64_t seq) { m = to_msg(v, ts, seq); }
   static Msg to_msg(const T& v, Timestamp ts, std::uint64_t seq) {
@@ -67,17 +71,26 @@ struct Carriage {
   static std::uint64_t seq(const Msg& m) { return m.seq; }
 };
 
-// Images and depth: a sensor_msgs/Image, with the camera model on TOPIC/camera_info.
+// Images and depth: a sensor_msgs/Image, with the camera model on TOPIC/camera_info. Between
+// processes they travel as ImageOut / ImageIn (image_wire.hpp: the same bytes without the copies
+// through sensor_msgs::Image); bags store sensor_msgs::Image.
 inline void to_ros(const Image& v, Timestamp ts, sensor_msgs::Image& m) { rosconv::to_image_msg(v, ts, m); }
 inline void to_ros(const DepthImage& v, Timestamp ts, sensor_msgs::Image& m) { rosconv::to_depth_msg(v, ts, m); }
 inline void from_ros(const sensor_msgs::Image& m, Image& v) { v = rosconv::image_from_msg(m); }
 inline void from_ros(const sensor_msgs::Image& m, DepthImage& v) { v = rosconv::depth_from_msg(m); }
+inline void to_ros(const Image& v, Timestamp ts, ImageOut& m) { to_wire(v, ts, m); }
+inline void to_ros(const DepthImage& v, Timestamp ts, ImageOut& m) { to_wire(v, ts, m); }
+inline void from_ros(const ImageIn& m, Image& v) { v = image_from_wire(m); }
+inline void from_ros(const ImageIn& m, DepthImage& v) { v = depth_from_wire(m); }
 
 template <class T>
 struct ImageCarriage {
   using Msg = sensor_msgs::Image;
+  using Out = ImageOut;
+  using In = ImageIn;
   static constexpr bool kCamera = true;
-  static void fill(Msg& m, const T& v, Timestamp ts, std::uint64_t seq) {
+  template <class M>
+  static void fill(M& m, const T& v, Timestamp ts, std::uint64_t seq) {
     to_ros(v, ts, m);
     m.header.seq = static_cast<std::uint32_t>(seq);
   }
@@ -86,7 +99,8 @@ struct ImageCarriage {
     fill(m, v, ts, seq);
     return m;
   }
-  static T from_msg(const Msg& m, const std::optional<CameraModel>& camera) {
+  template <class M>
+  static T from_msg(const M& m, const std::optional<CameraModel>& camera) {
     T v;
     from_ros(m, v);
     v.camera = camera;
@@ -94,7 +108,8 @@ struct ImageCarriage {
   }
   static std::optional<CameraModel> camera(const T& v) { return v.camera; }
   static const std::string& frame(const T& v) { return v.frame_id; }
-  static std::uint64_t seq(const Msg& m) { return m.header.seq; }
+  template <class M>
+  static std::uint64_t seq(const M& m) { return m.header.seq; }
 };
 template <>
 struct Carriage<Image> : ImageCarriage<Image> {};
@@ -104,6 +119,8 @@ struct Carriage<DepthImage> : ImageCarriage<DepthImage> {};
 template <>
 struct Carriage<PointCloud> {
   using Msg = sensor_msgs::PointCloud2;
+  using Out = Msg;
+  using In = Msg;
   static constexpr bool kCamera = false;
   static void fill(Msg& m, const PointCloud& v, Timestamp ts, std::uint64_t seq) { m = to_msg(v, ts, seq); }
   static Msg to_msg(const PointCloud& v, Timestamp ts, std::uint64_t seq) {
@@ -129,9 +146,9 @@ class Send : public Node {
     return c;
   }
 
-  // Callbacks hold `this`: none may outlive the node, also when start() failed half way.
+  // The ack callback holds `this`: it may not outlive the node, also when start() failed half way.
   ~Send() override {
-    heartbeat_.stop();
+    stop_heartbeat();
     ack_sub_.shutdown();
   }
 
@@ -142,17 +159,22 @@ class Send : public Node {
     block_ = p.get<std::string>("policy") == "block";
     conn_ = rosnode::RosConnection::acquire(p.get<double>("master_timeout_s"));
     auto& nh = conn_->handle();
-    pub_ = nh.advertise<typename Carriage<T>::Msg>(topic_, static_cast<std::uint32_t>(queue_));
+    pub_ = nh.advertise<typename Carriage<T>::Out>(topic_, static_cast<std::uint32_t>(queue_));
     if constexpr (Carriage<T>::kCamera) info_pub_ = nh.advertise<sensor_msgs::CameraInfo>(topic_ + "/camera_info", static_cast<std::uint32_t>(queue_));
     eos_pub_ = nh.advertise<std_msgs::UInt64>(topic_ + "/eos", 1, /*latch=*/true);
     // Acknowledgements are small and their delay is the edge's: no Nagle (it holds small writes
     // back up to 40 ms on Linux).
     ack_sub_ = nh.subscribe(topic_ + "/ack", 64, &Send::on_ack, this, ros::TransportHints().tcpNoDelay());
-    alive_pub_ = nh.advertise<std_msgs::UInt64>(topic_ + "/alive", 1);
-    heartbeat_ = nh.createSteadyTimer(ros::WallDuration(0.1), [this](const ros::SteadyTimerEvent&) {
+    alive_->pub = nh.advertise<std_msgs::UInt64>(topic_ + "/alive", 1);
+    // The timer's callback runs on roscpp's spinner threads and can still be running when the
+    // timer is stopped: it holds the heartbeat's state, not the node, and publishes only while
+    // the state says so (publishing on a topic being unadvertised aborts inside roscpp).
+    heartbeat_ = nh.createSteadyTimer(ros::WallDuration(0.1), [alive = alive_](const ros::SteadyTimerEvent&) {
+      std::lock_guard<std::mutex> lock(alive->mu);
+      if (!alive->on) return;
       std_msgs::UInt64 m;
-      m.data = sent_.load();
-      alive_pub_.publish(m);
+      m.data = alive->sent.load();
+      alive->pub.publish(m);
     });
     // The first messages would be lost if sent before the receivers are connected.
     const std::size_t want = static_cast<std::size_t>(p.get<std::int64_t>("subscribers"));
@@ -173,11 +195,21 @@ class Send : public Node {
     const T& v = ctx.in<T>("in");
     if (block_) wait_for_room(ctx);
     if constexpr (Carriage<T>::kCamera) {
-      if (const auto cam = Carriage<T>::camera(v)) info_pub_.publish(rosconv::to_camera_info(*cam, ctx.timestamp(), Carriage<T>::frame(v)));
+      // The first image always has its camera_info, an empty one (width 0) when it has no
+      // camera model: the receiver then knows at once, rather than after a wait, not to expect one.
+      if (const auto cam = Carriage<T>::camera(v)) {
+        info_pub_.publish(rosconv::to_camera_info(*cam, ctx.timestamp(), Carriage<T>::frame(v)));
+      } else if (sent_ == 0) {
+        sensor_msgs::CameraInfo none;
+        none.header = rosconv::make_header(ctx.timestamp(), Carriage<T>::frame(v));
+        info_pub_.publish(none);
+      }
     }
     Carriage<T>::fill(msg_, v, ctx.timestamp(), sent_);
-    pub_.publish(msg_);
+    pub_.publish(msg_);  // serialised now: nothing of `v` is used after this
+    if constexpr (Carriage<T>::kCamera) msg_.mat.release();
     ++sent_;
+    alive_->sent = sent_.load();
     check_receivers(ctx);
   }
 
@@ -196,8 +228,7 @@ class Send : public Node {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     if (!block_ && pub_.getNumSubscribers() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(200));
     // Receivers leaving after the end of stream is the normal end, not a loss.
-    heartbeat_.stop();
-    alive_pub_.shutdown();
+    stop_heartbeat();
     ack_sub_.shutdown();
     pub_.shutdown();
     info_pub_.shutdown();
@@ -208,6 +239,14 @@ class Send : public Node {
  private:
   static double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  void stop_heartbeat() {
+    {
+      std::lock_guard<std::mutex> lock(alive_->mu);
+      alive_->on = false;
+      alive_->pub.shutdown();
+    }
+    heartbeat_.stop();
   }
   void end_stream(NodeContext& ctx) {
     if (eos_sent_ || !conn_) return;
@@ -255,8 +294,15 @@ class Send : public Node {
   }
 
   std::shared_ptr<rosnode::RosConnection> conn_;
-  typename Carriage<T>::Msg msg_;  // reused: its buffers are allocated once for a stream of equal frames
-  ros::Publisher pub_, info_pub_, eos_pub_, alive_pub_;
+  typename Carriage<T>::Out msg_;  // reused: its buffers are allocated once for a stream of equal frames
+  ros::Publisher pub_, info_pub_, eos_pub_;
+  struct Heartbeat {
+    std::mutex mu;
+    bool on = true;
+    ros::Publisher pub;  // TOPIC/alive
+    std::atomic<std::uint64_t> sent{0};
+  };
+  std::shared_ptr<Heartbeat> alive_ = std::make_shared<Heartbeat>();
   ros::Subscriber ack_sub_;
   ros::SteadyTimer heartbeat_;
   std::string topic_;
@@ -269,9 +315,14 @@ class Send : public Node {
   std::map<std::string, std::uint64_t> acked_;  // receiver -> messages it acknowledged
 };
 
+// A receiver's subscriptions deliver to a callback queue of its own, which process() serves on
+// the node's worker: a message is deserialised and emitted by the thread that waits for it, as
+// in a plain roscpp subscriber's ros::spin(), rather than handed over from roscpp's spinner
+// threads (one thread wake-up less per message). Nothing else runs its callbacks, so its state
+// needs no lock.
 template <class T>
 class Receive : public Node {
-  using Msg = typename Carriage<T>::Msg;
+  using Msg = typename Carriage<T>::In;
 
  public:
   static Contract describe() {
@@ -283,12 +334,7 @@ class Receive : public Node {
     return c;
   }
 
-  ~Receive() override {
-    sub_.shutdown();
-    info_sub_.shutdown();
-    eos_sub_.shutdown();
-    alive_sub_.shutdown();
-  }
+  ~Receive() override { shutdown(); }
 
   void start(NodeContext& ctx) override {
     const auto& p = ctx.params();
@@ -298,25 +344,26 @@ class Receive : public Node {
     conn_ = rosnode::RosConnection::acquire(p.get<double>("master_timeout_s"));
     auto& nh = conn_->handle();
     // With `block` the sender never has more than `queue` unacknowledged: ROS's queue never drops.
+    // With `latest` ROS's queue keeps the newest `queue` while this node is not taking them.
     const auto ros_queue = static_cast<std::uint32_t>(block_ ? queue_ + 16 : queue_);
-    sub_ = nh.subscribe<Msg>(topic_, ros_queue, &Receive::on_msg, this, ros::TransportHints().tcpNoDelay());
+    sub_ = subscribe<Msg>(nh, topic_, ros_queue, &Receive::on_msg);
     if constexpr (Carriage<T>::kCamera)
-      info_sub_ = nh.subscribe<sensor_msgs::CameraInfo>(topic_ + "/camera_info", ros_queue + 4, &Receive::on_info, this,
-                                                         ros::TransportHints().tcpNoDelay());
-    eos_sub_ = nh.subscribe<std_msgs::UInt64>(topic_ + "/eos", 1, &Receive::on_eos, this, ros::TransportHints().tcpNoDelay());
-    alive_sub_ = nh.subscribe<std_msgs::UInt64>(topic_ + "/alive", 1, &Receive::on_alive, this, ros::TransportHints().tcpNoDelay());
+      info_sub_ = subscribe<sensor_msgs::CameraInfo>(nh, topic_ + "/camera_info", ros_queue + 4, &Receive::on_info);
+    eos_sub_ = subscribe<std_msgs::UInt64>(nh, topic_ + "/eos", 1, &Receive::on_eos);
+    alive_sub_ = subscribe<std_msgs::UInt64>(nh, topic_ + "/alive", 1, &Receive::on_alive);
     if (block_) ack_pub_ = nh.advertise<std_msgs::UInt64>(topic_ + "/ack", 64);
     started_ = std::chrono::steady_clock::now();
   }
 
   void process(NodeContext& ctx) override {
     const auto& p = ctx.params();
-    std::unique_lock<std::mutex> lock(mu_);
     boost::shared_ptr<const Msg> msg;
     // A message not newer than the last one emitted (roscpp delivers one twice when it briefly
     // holds two links to one publisher) is skipped: a source's timestamps must increase.
+    send_ack();
     for (;;) {
       auto last_data = std::chrono::steady_clock::now();
+      callbacks_.callAvailable(ros::WallDuration(0));
       while (queue_in_.empty()) {
         if (ctx.stop_requested()) return ctx.close();
         if (eos_ && (received_ + dropped_ >= *eos_ || seconds_since(last_data) > 1.0)) return ctx.close();
@@ -330,17 +377,20 @@ class Receive : public Node {
         if (!last_alive_ && timeout > 0 && seconds_since(started_) > timeout)
           throw std::runtime_error("nothing published on topic '" + topic_ + "' within " + std::to_string(timeout) +
                                    " s (master " + conn_->master_uri() + "): start the process that sends it (graspflow run GRAPH --process NAME)");
-        cv_.wait_for(lock, std::chrono::milliseconds(20));
+        callbacks_.callAvailable(ros::WallDuration(0.02));
       }
       msg = queue_in_.front();
       queue_in_.pop_front();
       if (!emitted_ || rosconv::from_ros_time(msg->header.stamp) > last_ts_) break;
       ctx.record("out_of_order", 1);
     }
+    // Sequence numbers start at 0 with the stream (the sender waits for its receivers before
+    // the first one): a gap, also before the first message taken, is that many dropped.
     const std::uint64_t seq = Carriage<T>::seq(*msg);
-    if (received_ + dropped_ > 0 && seq > last_seq_ + 1) {
-      dropped_ += seq - last_seq_ - 1;
-      ctx.record("dropped", static_cast<double>(seq - last_seq_ - 1));
+    const std::uint64_t expected = received_ + dropped_ > 0 ? last_seq_ + 1 : 0;
+    if (seq > expected) {
+      dropped_ += seq - expected;
+      ctx.record("dropped", static_cast<double>(seq - expected));
     }
     last_seq_ = seq;
     ++received_;
@@ -348,35 +398,35 @@ class Receive : public Node {
     std::optional<CameraModel> camera;
     if constexpr (Carriage<T>::kCamera) {
       // The camera model is published just before its image, on another connection: wait a
-      // moment for it when it is not there yet — on the first image, and on every image of a
+      // moment for it when it is not there yet — on the first image (the sender gives the first
+      // one a camera_info always, an empty one when it has no model), and on every image of a
       // sender that has sent camera models at all (images without one cost no wait).
+      // The wait is bounded (kInfoWait) by the clock: callAvailable returns at once while other
+      // messages come in.
       const bool expect = !info_seen_ || !infos_.empty() || cameras_so_far_ > 0;
-      for (int i = 0; i < 10 && expect && !infos_.count(ts); ++i) cv_.wait_for(lock, std::chrono::milliseconds(2));
+      const auto deadline = std::chrono::steady_clock::now() + kInfoWait;
+      while (expect && !infos_.count(ts) && std::chrono::steady_clock::now() < deadline)
+        callbacks_.callAvailable(ros::WallDuration(0.002));
       info_seen_ = true;
-      if (auto it = infos_.find(ts); it != infos_.end()) {
+      if (auto it = infos_.find(ts); it != infos_.end() && it->second) {
         camera = it->second;
         ++cameras_so_far_;
       }
       infos_.erase(infos_.begin(), infos_.upper_bound(ts));
     }
-    lock.unlock();
     emitted_ = true;
     last_ts_ = ts;
     ctx.set_timestamp(ts);
     ctx.emit("out", Carriage<T>::from_msg(*msg, camera));
-    if (block_) {
-      std_msgs::UInt64 ack;
-      ack.data = seq;
-      ack_pub_.publish(ack);
-    }
+    // Acknowledged when this node is next called, which is right after the nodes it feeds have
+    // taken the value (with `block`, at once otherwise): publishing costs tens of microseconds,
+    // which would be the edge's latency here.
+    if (block_) ack_ = seq;
   }
 
   void stop(NodeContext&) override {
-    sub_.shutdown();
-    info_sub_.shutdown();
-    eos_sub_.shutdown();
-    alive_sub_.shutdown();
-    ack_pub_.shutdown();
+    send_ack();
+    shutdown();
     conn_.reset();
   }
 
@@ -384,45 +434,61 @@ class Receive : public Node {
   static double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
+  template <class M>
+  ros::Subscriber subscribe(ros::NodeHandle& nh, const std::string& topic, std::uint32_t queue,
+                            void (Receive::*fn)(const boost::shared_ptr<const M>&)) {
+    auto o = ros::SubscribeOptions::create<M>(topic, queue, boost::bind(fn, this, boost::placeholders::_1), ros::VoidPtr(),
+                                              &callbacks_);
+    o.transport_hints = ros::TransportHints().tcpNoDelay();
+    return nh.subscribe(o);
+  }
+  void send_ack() {
+    if (!ack_) return;
+    std_msgs::UInt64 ack;
+    ack.data = *ack_;
+    ack_pub_.publish(ack);
+    ack_.reset();
+  }
+  void shutdown() {
+    sub_.shutdown();
+    info_sub_.shutdown();
+    eos_sub_.shutdown();
+    alive_sub_.shutdown();
+    ack_pub_.shutdown();
+    callbacks_.disable();
+    callbacks_.clear();
+  }
   void on_msg(const boost::shared_ptr<const Msg>& m) {
-    std::lock_guard<std::mutex> lock(mu_);
     queue_in_.push_back(m);
     // `latest`: the newest `queue` stay (ROS's own queue already drops beyond it).
     while (!block_ && queue_in_.size() > queue_) queue_in_.pop_front();
-    cv_.notify_all();
   }
   void on_info(const sensor_msgs::CameraInfoConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mu_);
+    auto& camera = infos_[rosconv::from_ros_time(m->header.stamp)];
     try {
-      infos_[rosconv::from_ros_time(m->header.stamp)] = rosconv::camera_from_info(*m);
+      if (m->width > 0) camera = rosconv::camera_from_info(*m);  // width 0: the image has no camera model
     } catch (const std::exception&) {
       // A camera model this build cannot represent: the image travels without one.
     }
     while (infos_.size() > 64) infos_.erase(infos_.begin());
-    cv_.notify_all();
   }
-  void on_alive(const std_msgs::UInt64ConstPtr&) {
-    std::lock_guard<std::mutex> lock(mu_);
-    last_alive_ = std::chrono::steady_clock::now();
-  }
-  void on_eos(const std_msgs::UInt64ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mu_);
-    eos_ = m->data;
-    cv_.notify_all();
-  }
+  void on_alive(const std_msgs::UInt64ConstPtr&) { last_alive_ = std::chrono::steady_clock::now(); }
+  void on_eos(const std_msgs::UInt64ConstPtr& m) { eos_ = m->data; }
 
+  // How long an image waits for its camera_info (sent just before it, on another connection).
+  static constexpr auto kInfoWait = std::chrono::milliseconds(100);
   std::shared_ptr<rosnode::RosConnection> conn_;
+  ros::CallbackQueue callbacks_;  // before the subscriptions: they go first
   ros::Subscriber sub_, info_sub_, eos_sub_, alive_sub_;
   ros::Publisher ack_pub_;
   std::string topic_;
   std::size_t queue_ = 4;
   bool block_ = true;
   std::chrono::steady_clock::time_point started_;
-  std::mutex mu_;
-  std::condition_variable cv_;
   std::deque<boost::shared_ptr<const Msg>> queue_in_;
-  std::map<Timestamp, CameraModel> infos_;
+  std::map<Timestamp, std::optional<CameraModel>> infos_;  // by image stamp; nullopt: that image has none
   std::optional<std::uint64_t> eos_;
+  std::optional<std::uint64_t> ack_;  // the sequence number to acknowledge next
   std::optional<std::chrono::steady_clock::time_point> last_alive_;  // the sender's last heartbeat
   bool emitted_ = false;
   Timestamp last_ts_ = 0;

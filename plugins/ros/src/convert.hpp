@@ -53,6 +53,8 @@ Image image_from_msg(const sensor_msgs::Image& msg);
 sensor_msgs::Image to_image_msg(const Image& image, Timestamp ts);
 // The same into `out`, reusing its pixel buffer (a stream of equal frames allocates once).
 void to_image_msg(const Image& image, Timestamp ts, sensor_msgs::Image& out);
+// What to_image_msg checks (a Mat that fits one of those encodings): ConvertError otherwise.
+void check_image(const Image& image);
 
 // K, D, width and height. D is read for plumb_bob and rational_polynomial (OpenCV's coefficient
 // order); all zeros, or an empty D, is "no distortion" (an empty CameraModel::distortion).
@@ -70,6 +72,8 @@ enum class DepthEncoding { Metres32F, Millimetres16U };
 sensor_msgs::Image to_depth_msg(const DepthImage& depth, Timestamp ts, DepthEncoding encoding = DepthEncoding::Metres32F);
 void to_depth_msg(const DepthImage& depth, Timestamp ts, sensor_msgs::Image& out,
                   DepthEncoding encoding = DepthEncoding::Metres32F);
+// What to_depth_msg checks (a non-empty CV_32FC1 Mat): ConvertError otherwise.
+void check_depth(const DepthImage& depth);
 
 // ---------------------------------------------------------------- point clouds
 // Fields x y z (FLOAT32, required) and intensity (any numeric type, read as float; 0 when the

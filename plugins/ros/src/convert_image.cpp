@@ -103,7 +103,7 @@ sensor_msgs::Image to_image_msg(const Image& image, Timestamp ts) {
   return msg;
 }
 
-void to_image_msg(const Image& image, Timestamp ts, sensor_msgs::Image& out) {
+void check_image(const Image& image) {
   if (image.mat.empty()) throw ConvertError("Image: empty mat");
   int want = -1;
   if (image.encoding == enc::BGR8 || image.encoding == enc::RGB8) want = CV_8UC3;
@@ -113,7 +113,15 @@ void to_image_msg(const Image& image, Timestamp ts, sensor_msgs::Image& out) {
   if (image.mat.type() != want)
     throw ConvertError("Image encoding '" + image.encoding + "' does not fit a Mat of " + std::to_string(image.mat.channels()) +
                        " channel(s) of depth " + std::to_string(image.mat.depth()));
+}
+
+void to_image_msg(const Image& image, Timestamp ts, sensor_msgs::Image& out) {
+  check_image(image);
   fill_image_msg(image.mat, image.encoding, make_header(ts, image.frame_id), out);
+}
+
+void check_depth(const DepthImage& depth) {
+  if (depth.depth.empty() || depth.depth.type() != CV_32FC1) throw ConvertError("DepthImage: expected a non-empty CV_32FC1 mat");
 }
 
 CameraModel camera_from_info(const sensor_msgs::CameraInfo& info) {
@@ -178,14 +186,14 @@ DepthImage depth_from_msg(const sensor_msgs::Image& msg) {
 }
 
 sensor_msgs::Image to_depth_msg(const DepthImage& depth, Timestamp ts, DepthEncoding encoding) {
-  if (depth.depth.empty() || depth.depth.type() != CV_32FC1) throw ConvertError("DepthImage: expected a non-empty CV_32FC1 mat");
+  check_depth(depth);
   sensor_msgs::Image msg;
   to_depth_msg(depth, ts, msg, encoding);
   return msg;
 }
 
 void to_depth_msg(const DepthImage& depth, Timestamp ts, sensor_msgs::Image& out, DepthEncoding encoding) {
-  if (depth.depth.empty() || depth.depth.type() != CV_32FC1) throw ConvertError("DepthImage: expected a non-empty CV_32FC1 mat");
+  check_depth(depth);
   const auto header = make_header(ts, depth.frame_id);
   if (encoding == DepthEncoding::Metres32F) fill_image_msg(depth.depth, enc::TYPE_32FC1, header, out);
   else fill_image_msg(depth_to_millimetres(depth.depth), enc::TYPE_16UC1, header, out);

@@ -1,6 +1,6 @@
 # The conversions alone (no master), then the nodes against a private master per test
 # (tests/support) with `rostopic pub/echo`, `rosbag play` and a roscpp helper as peers.
-graspflow_add_test(ros_convert_test SOURCES convert_test.cpp LIBS graspflow_ros_convert LABELS ros)
+graspflow_add_test(ros_convert_test SOURCES convert_test.cpp image_wire_test.cpp LIBS graspflow_ros_convert LABELS ros)
 graspflow_add_test(ros_packet_test SOURCES packet_codec_test.cpp LIBS graspflow_ros_packet LABELS ros)
 
 # The roscpp peer: a process of its own (one ROS node per process; the plugin is the tests').

@@ -80,8 +80,10 @@ TEST_F(Processes, ThreeProcessesGiveTheResultsOfOne) {
 }
 
 TEST_F(Processes, LatestDropsTheOldestAndCountsIt) {
-  // A slow blur behind a queue of 1, latest: most of the 60 frames are dropped across the topic
-  // and the receiver counts them.
+  // A slow blur behind a queue of 1, latest: most of the 60 frames are dropped, across the topic
+  // (the receiver counts them by the gaps in the sequence numbers) or on the edge from the
+  // receiver to the blur, which is `latest` too (the report's edge drops). What the sender still
+  // had in flight when its process ended is not counted (at most 60 in all).
   const std::string graph = std::string(GRASPFLOW_SOURCE_DIR) + "/plugins/ros/tests/graphs/split_latest.yaml";
   const std::string main = temp_path("main2.json");
   auto run = [&](const std::string& process, const std::string& report) -> RosPeer& {
@@ -95,11 +97,14 @@ TEST_F(Processes, LatestDropsTheOldestAndCountsIt) {
   const auto r = read_report(main);
   // Its invocations: one per frame received, and the last one that closes.
   const int received = r["nodes"]["receive:blur.image"]["count"].get<int>() - 1;
-  const double dropped = metric(r, "dropped", "sum");
+  const double dropped = r["metrics"].contains("dropped") ? metric(r, "dropped", "sum") : 0.0;
+  const int edge_dropped = r["edges"]["receive:blur.image.out -> blur.image"]["dropped"].get<int>();
+  const int blurred = r["nodes"]["blur"]["count"].get<int>();
   EXPECT_GE(received, 1);
-  EXPECT_LT(received, 60);
-  EXPECT_GT(dropped, 0) << r.dump();
+  EXPECT_GT(dropped + edge_dropped, 0) << r.dump();
   EXPECT_LE(received + dropped, 60) << r.dump();
+  EXPECT_LT(blurred, 45) << r.dump();
+  EXPECT_EQ(blurred + edge_dropped, received) << r.dump();
 }
 
 TEST_F(Processes, AReceiverThatDiesIsReportedAndTheSenderFinishes) {
