@@ -1,6 +1,6 @@
 // arm_pick_sink: the one arm sink. Takes grasp targets, runs a pick strategy (a resource:
-// top_pick, ...) on an arm and a gripper (resources: ideal_arm / sim_arm / ur_arm, ideal_gripper /
-// sim_gripper / robotiq_2f85) and reports the arm's state. Stale targets, targets in another frame
+// top_pick, ...) on an arm and a gripper (resources: ideal_arm / sim_arm / ur_arm / rt100_arm,
+// ideal_gripper / sim_gripper / robotiq_2f85 / rt100_gripper) and reports the arm's state. Stale targets, targets in another frame
 // and targets after the last pick move nothing.
 //
 //   resources:
@@ -27,8 +27,8 @@ class ArmPickSink : public gf::Node {
     gf::Contract c("Runs a pick strategy on an arm + gripper for each fresh grasp target; emits the arm's state");
     c.input<gf::GraspTargets>("target", "grasp targets in the robot base frame, best first");
     c.output<gf::ArmState>("state", "the arm after each target (joints, TCP, gripper, holding)");
-    c.required_resource<arms::ArmBackend>("arm", "the arm (ideal_arm, sim_arm, ur_arm)");
-    c.required_resource<arms::GripperBackend>("gripper", "its gripper (ideal_gripper, sim_gripper, robotiq_2f85)");
+    c.required_resource<arms::ArmBackend>("arm", "the arm (ideal_arm, sim_arm, ur_arm, rt100_arm)");
+    c.required_resource<arms::GripperBackend>("gripper", "its gripper (ideal_gripper, sim_gripper, robotiq_2f85, rt100_gripper)");
     c.required_resource<arms::PickStrategy>("strategy", "what to do with a target (top_pick)");
     c.param<std::string>("base_frame", "base_link", "frame the targets must be in (empty frame_id: assumed)");
     c.param<double>("max_age", 2.0, "s: targets older than this are ignored (0: never)").at_least(0);
@@ -138,4 +138,6 @@ GRASPFLOW_PLUGIN("arms", "0.2.0", GRASPFLOW_NODE(ArmPickSink, "arm_pick_sink"),
                  GRASPFLOW_RESOURCE(arms::IdealArmResource, "ideal_arm"), GRASPFLOW_RESOURCE(arms::UrArmResource, "ur_arm"),
                  GRASPFLOW_RESOURCE(arms::IdealGripperResource, "ideal_gripper"),
                  GRASPFLOW_RESOURCE(arms::Robotiq2f85Resource, "robotiq_2f85"),
+                 GRASPFLOW_RESOURCE(arms::Rt100ArmResource, "rt100_arm"),
+                 GRASPFLOW_RESOURCE(arms::Rt100GripperResource, "rt100_gripper"),
                  GRASPFLOW_RESOURCE(arms::TopPickResource, "top_pick"))

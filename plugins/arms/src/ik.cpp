@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "rt100_ik.hpp"
+
 namespace graspflow::arms {
 
 namespace {
@@ -237,8 +239,13 @@ std::shared_ptr<const IkSolver> make_ik_solver(const RobotModel& model) {
   try {
     return std::make_shared<UrIkSolver>(model);
   } catch (const std::invalid_argument&) {
-    return std::make_shared<DlsIkSolver>(model);
   }
+  // The RT100's closed form (rt100_ik.hpp), for a chain of its structure.
+  try {
+    return std::make_shared<Rt100IkSolver>(model);
+  } catch (const std::invalid_argument&) {
+  }
+  return std::make_shared<DlsIkSolver>(model);
 }
 
 }  // namespace graspflow::arms

@@ -81,7 +81,8 @@ class DlsIkSolver : public IkSolver {
   int restarts_, iterations_;
 };
 
-// The solver for a model: closed form for the UR family (UrIkSolver), numeric otherwise.
+// The solver for a model: closed form for the UR family (UrIkSolver) and the RT100
+// (Rt100IkSolver, rt100_ik.hpp), numeric otherwise.
 std::shared_ptr<const IkSolver> make_ik_solver(const RobotModel& model);
 
 }  // namespace graspflow::arms

@@ -1,15 +1,21 @@
-// The arms plugin's resource types: arms (ideal_arm, ur_arm), grippers (ideal_gripper,
-// robotiq_2f85) and pick strategies (top_pick). The simulated arm and gripper (sim_arm,
+// The arms plugin's resource types: arms (ideal_arm, ur_arm, rt100_arm), grippers (ideal_gripper,
+// robotiq_2f85, rt100_gripper) and pick strategies (top_pick). The simulated arm and gripper (sim_arm,
 // sim_gripper) live in the sim plugin, next to the world they move in.
 //
 //   resources:
 //     ur5:     {type: ur_arm, params: {model: ur5, host: 192.168.1.10}}
 //     gripper: {type: robotiq_2f85, params: {host: 192.168.1.10}}
 //     pick:    {type: top_pick, params: {pregrasp_height: 0.27}}
+//
+//     rt100:   {type: rt100_arm, params: {model: rt100, device: /dev/ttyUSB0, tcp_offset: 0.09}}
+//     fingers: {type: rt100_gripper, params: {arm: rt100}}
 #include "resources.hpp"
+
+#include <cmath>
 
 #include "arm_params.hpp"
 #include "robotiq.hpp"
+#include "rt100_backend.hpp"
 #include "top_pick.hpp"
 #include "ur_backend.hpp"
 
@@ -86,6 +92,86 @@ std::shared_ptr<ArmBackend> UrArmResource::create(ResourceContext& ctx) {
   auto arm = std::make_shared<UrArm>(s.guard(), s.ik, u);
   ctx.log(LogLevel::Info, "connected to the " + s.model.name + " controller at " + u.host);
   return arm;
+}
+
+// The gripper is a motor of the arm's controller, on the same serial line: the arm resource opens
+// the line (one process, one owner), the gripper resource names the arm and shares its link, so
+// a graph cannot open the port twice or give the two different devices.
+Contract Rt100ArmResource::describe() {
+  Contract c("UMI RT100 on its controller's RS-232 line (the intelligent-peripheral byte protocol); the "
+             "rt100_gripper shares the line");
+  c.provides<ArmBackend>();
+  declare_arm_params(c);
+  c.required_param<std::string>("device", "serial device of the controller (/dev/ttyUSB0); opened when the graph starts");
+  c.param<int>("baud", 9600, "line speed; the controller's documents give 9600 (8N1)")
+      .check<int>([](int b) { return b == 1200 || b == 2400 || b == 4800 || b == 9600 || b == 19200 || b == 38400; },
+                  "one of 1200, 2400, 4800, 9600, 19200, 38400");
+  c.param<double>("io_timeout", 0.2, "s for an answer to each command (the documents: within 100 ms)").range(0.02, 5);
+  c.param<double>("command_gap", 0.008, "s from one command to the next (the documents: 8 ms)").range(0, 0.1);
+  c.param<double>("stream_period", 0.25, "s between the setpoints a trajectory is streamed as (six targets take "
+                  "about 0.2 s of line time at 9600 baud)").range(0.05, 2);
+  c.param<std::vector<double>>("counts_per_unit", std::vector<double>{},
+                               "encoder counts per m (zed) or rad (shoulder, elbow, yaw, pitch, roll); empty: the "
+                               "documented 3749.5, 1674.3, 837.2, 558.1, 772.7, 772.7")
+      .check<std::vector<double>>([](const std::vector<double>& v) { return v.empty() || v.size() == 6; }, "needs 6 values or none");
+  c.param<std::vector<double>>("zero_counts", std::vector<double>{},
+                               "counts at joint 0 of the motors zed, shoulder, elbow, yaw, wrist1, wrist2; empty: "
+                               "[-3374.6, 0, 0, 0, 0, 0] (zed 0 at the top of the column)")
+      .check<std::vector<double>>([](const std::vector<double>& v) { return v.empty() || v.size() == 6; }, "needs 6 values or none");
+  c.param<int>("motor_speed", 0, "SPEED parameter written to the arm's motors at start (0: the controller's; units "
+               "not documented)").range(0, 1000);
+  c.param<double>("goal_tolerance", 0.01, "rad / m: a finished motion must end this close to its goal").range(0.0005, 0.2);
+  c.param<bool>("power_on", true, "power the motors at start ('free off', 0x27)");
+  return c;
+}
+
+std::shared_ptr<ArmBackend> Rt100ArmResource::create(ResourceContext& ctx) {
+  const Params& p = ctx.params();
+  const ArmSetup s = arm_setup(p);
+  if (s.model.name != "rt100")
+    throw std::invalid_argument("parameter 'model' is '" + s.model.name + "': rt100_arm drives only the rt100");
+  Rt100LinkConfig lc;
+  lc.device = p.get<std::string>("device");
+  if (lc.device.empty()) throw std::invalid_argument("parameter 'device' is empty: give the controller's serial device");
+  lc.baud = p.get<int>("baud");
+  lc.io_timeout = p.get<double>("io_timeout");
+  lc.command_gap = p.get<double>("command_gap");
+  Rt100ArmConfig ac;
+  const auto k = p.get<std::vector<double>>("counts_per_unit"), z = p.get<std::vector<double>>("zero_counts");
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    if (!(std::abs(k[i]) > 0)) throw std::invalid_argument("parameter 'counts_per_unit': value " + std::to_string(i) + " is 0");
+    ac.scale.counts_per_unit[i] = k[i];
+  }
+  for (std::size_t i = 0; i < z.size(); ++i) ac.scale.zero_counts[i] = z[i];
+  ac.stream_period = p.get<double>("stream_period");
+  ac.motor_speed = p.get<int>("motor_speed");
+  ac.goal_tolerance = p.get<double>("goal_tolerance");
+  ac.power_on = p.get<bool>("power_on");
+  auto arm = std::make_shared<Rt100Arm>(s.guard(), s.ik, std::make_shared<Rt100Link>(lc), ac);
+  ctx.log(LogLevel::Info, "connected to the RT100 controller on " + lc.device);
+  return arm;
+}
+
+Contract Rt100GripperResource::describe() {
+  Contract c("UMI RT100 gripper: motor 4 of the controller's IP1, on the line of the rt100_arm it names");
+  c.provides<GripperBackend>();
+  c.required_resource<ArmBackend>("arm", "the rt100_arm whose controller drives the gripper");
+  c.param<int>("open_counts", 1200, "gripper motor counts at the widest opening (100 mm)").range(-32768, 32767);
+  c.param<int>("closed_counts", 0, "counts at the closed fingers").range(-32768, 32767);
+  c.param<double>("stall_time", 0.3, "s without motion short of the target while closing: an object is held").range(0.05, 5);
+  return c;
+}
+
+std::shared_ptr<GripperBackend> Rt100GripperResource::create(ResourceContext& ctx) {
+  const Params& p = ctx.params();
+  auto arm = std::dynamic_pointer_cast<Rt100Arm>(ctx.shared_resource<ArmBackend>("arm"));
+  if (!arm) throw std::invalid_argument("parameter 'arm' must name an rt100_arm resource (the gripper is on its line)");
+  Rt100GripperConfig gc;
+  gc.open_counts = p.get<int>("open_counts");
+  gc.closed_counts = p.get<int>("closed_counts");
+  if (gc.open_counts == gc.closed_counts) throw std::invalid_argument("open_counts must differ from closed_counts");
+  gc.stall_time = p.get<double>("stall_time");
+  return std::make_shared<Rt100Gripper>(gripper_limits("rt100_gripper"), arm->link(), gc);
 }
 
 Contract IdealGripperResource::describe() {

@@ -19,6 +19,16 @@ struct UrArmResource {
   static Contract describe();
   static std::shared_ptr<ArmBackend> create(ResourceContext& ctx);
 };
+// The UMI RT100 on its controller's serial line; it owns the line, which the rt100_gripper
+// (a motor of the same controller) uses through it.
+struct Rt100ArmResource {
+  static Contract describe();
+  static std::shared_ptr<ArmBackend> create(ResourceContext& ctx);
+};
+struct Rt100GripperResource {
+  static Contract describe();
+  static std::shared_ptr<GripperBackend> create(ResourceContext& ctx);
+};
 struct IdealGripperResource {
   static Contract describe();
   static std::shared_ptr<GripperBackend> create(ResourceContext& ctx);

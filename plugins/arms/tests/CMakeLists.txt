@@ -5,9 +5,18 @@ add_library(graspflow_arms_fakes STATIC
   fakes/fake_urscript_lex.cpp fakes/fake_ur_model.cpp fakes/fake_primary.cpp fakes/fake_robotiq.cpp)
 target_include_directories(graspflow_arms_fakes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspflow_arms_fakes PUBLIC Threads::Threads)
+# The fake UMI RT100 controller on a pty pair (openpty: libutil), from the protocol documents;
+# a library of its own so that it shares nothing with the RT100 client either.
+add_library(graspflow_arms_fake_rt100 STATIC fakes/fake_rt100.cpp)
+target_include_directories(graspflow_arms_fake_rt100 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(graspflow_arms_fake_rt100 PUBLIC Threads::Threads util)
+graspflow_warnings(graspflow_arms_fake_rt100)
 graspflow_warnings(graspflow_arms_fakes)
 # The fakes driven with raw sockets and the documents' literal bytes, no graspflow client.
 graspflow_add_test(arms_fakes_test SOURCES fakes_test.cpp fakes/fake_robotiq_test.cpp fakes/fake_urscript_test.cpp fakes/fake_primary_test.cpp LIBS graspflow_arms_fakes LABELS arms)
+
+# The UMI RT100: closed-form IK against FK, the serial protocol and backend against the pty fake.
+graspflow_add_test(arms_rt100_test SOURCES rt100_test.cpp LIBS graspflow_arms_lib graspflow_arms_fake_rt100 LABELS arms)
 
 graspflow_add_test(arms_kinematics_test SOURCES kinematics_test.cpp LIBS graspflow_arms_lib LABELS arms)
 # Random targets and arm states through top_pick: nothing outside the limits is sent.

@@ -291,8 +291,8 @@ TEST(IdealArm, SendsOnlyWhatTheGuardAccepts) {
   EXPECT_DOUBLE_EQ(hand.status().width, 0.04);
 }
 
-// The numeric solver of the arms without a closed form (WAM, RT100): every solution it returns
-// reproduces the pose; the UR family gets the closed form.
+// The arms without the UR closed form (the WAM's numeric solver, the RT100's own closed form,
+// rt100_test.cpp): every solution returned reproduces the pose; the UR family gets the UR one.
 TEST(DlsIk, SolvesTheWamAndTheRt100ToTheirPoses) {
   std::mt19937 rng(7);
   for (const RobotModel& m : {barrett_wam(), umi_rt100()}) {
