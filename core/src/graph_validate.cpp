@@ -319,11 +319,19 @@ class Validator {
   }
 
   // ------------------------------------------------------------ parameters
-  // Input files and directories: resolved against the declaring file's directory (a --set value
-  // against the current directory) and checked to exist.
+  // Input files and directories (for a list of strings, each element): resolved against the
+  // declaring file's directory (a --set value against the current directory) and checked to exist.
   bool resolve_path(const ParamSpec& spec, const std::string& base_dir, ParamValue& v, std::string& err) {
-    if (spec.path == PathKind::None || !std::holds_alternative<std::string>(v)) return true;
-    std::string& s = std::get<std::string>(v);
+    if (spec.path == PathKind::None) return true;
+    if (auto* list = std::get_if<std::vector<std::string>>(&v)) {  // a list of files: each one
+      for (std::string& s : *list)
+        if (!resolve_one(spec, base_dir, s, err)) return false;
+      return true;
+    }
+    if (!std::holds_alternative<std::string>(v)) return true;
+    return resolve_one(spec, base_dir, std::get<std::string>(v), err);
+  }
+  bool resolve_one(const ParamSpec& spec, const std::string& base_dir, std::string& s, std::string& err) {
     if (s.empty()) return true;
     fs::path p(s);
     if (p.is_relative() && !base_dir.empty()) p = fs::path(base_dir) / p;
