@@ -21,7 +21,9 @@
   <asset>
     <texture name="speckle" type="cube" file="speckle.png"/>
     <material name="speckle_cube" texture="speckle" specular="0.05"/>
-    <material name="speckle_cylinder" texture="speckle" rgba="0.9 0.75 0.6 1" specular="0.05"/>
+    <!-- the cylinder wears the wood grain: the SIFT database must tell it from the speckled cube -->
+    <texture name="wood" type="cube" file="wood.png"/>
+    <material name="wood_cylinder" texture="wood" specular="0.05"/>
     <!-- texuniform repeat 25 on a plane gives 40 mm squares (measured in a top view) -->
     <texture name="board" type="2d" builtin="checker" rgb1="0.05 0.05 0.05" rgb2="0.95 0.95 0.95" width="64" height="64"/>
     <material name="board" texture="board" texrepeat="25 25" texuniform="true"/>
@@ -70,7 +72,7 @@
     </body>
     <body name="obj_cylinder" pos="0.33 0.04 0.81">
       <freejoint/>
-      <geom type="cylinder" size="0.04 0.06" material="speckle_cylinder" mass="0.2"/>
+      <geom type="cylinder" size="0.04 0.06" material="wood_cylinder" mass="0.2"/>
     </body>
     <!-- the calibration board (11 x 8 squares of 25 mm with the margin), parked under the floor;
          resource sim_board_motion moves it in front of the camera (graphs/calibration/) -->

@@ -9,6 +9,8 @@
 #include "resources.hpp"
 
 #include <cmath>
+#include <limits>
+#include <sstream>
 
 #include "arm_params.hpp"
 
@@ -24,6 +26,9 @@ Contract SimWorldResource::describe() {
   c.param<double>("light_jitter", 0.0, "randomisation: lights' diffuse intensity scaled by 1 +- this").range(0, 1);
   c.param<double>("texture_jitter", 0.0, "randomisation: objects' material colours and texture scale multiplied by 1 +- this")
       .range(0, 1);
+  c.param<std::vector<std::string>>("place", std::vector<std::string>{},
+                                    "objects put at known places before the randomisation: 'ID X Y [YAW_DEG]' each, world "
+                                    "metres (the height as in the scene)");
   return c;
 }
 
@@ -35,6 +40,20 @@ std::shared_ptr<World> SimWorldResource::create(ResourceContext& ctx) {
   options.yaw_jitter_deg = p.get<double>("yaw_jitter");
   options.light_jitter = p.get<double>("light_jitter");
   options.texture_jitter = p.get<double>("texture_jitter");
+  for (const std::string& entry : p.get<std::vector<std::string>>("place")) {
+    std::istringstream in(entry);
+    WorldOptions::Placement pl;
+    pl.yaw_deg = std::numeric_limits<double>::quiet_NaN();
+    bool ok = bool(in >> pl.id >> pl.x >> pl.y) && std::isfinite(pl.x) && std::isfinite(pl.y);
+    double yaw = 0;
+    std::string rest;
+    if (ok && in >> yaw) pl.yaw_deg = yaw;
+    else if (ok && !in.eof()) ok = false;  // a fourth word that is no number
+    in.clear();
+    if (!ok || (in >> rest) || !std::isfinite(pl.yaw_deg == pl.yaw_deg ? pl.yaw_deg : 0.0))
+      throw std::invalid_argument("parameter 'place': '" + entry + "' is not 'ID X Y [YAW_DEG]'");
+    options.place.push_back(pl);
+  }
   if (!options.randomised()) options.seed = 0;
   return std::make_shared<World>(p.get<std::string>("scene"), options);
 }

@@ -86,6 +86,7 @@ World::World(const std::string& scene_file, const WorldOptions& options)
   find_actuated_dofs();
   find_objects();
   read_waypoints();
+  apply_placements();
   randomise();
   apply_waypoints(0);
   mj_forward(model_, data_);
@@ -223,6 +224,27 @@ void World::apply_waypoints(double time) {
         }
     }
     for (int k = 0; k < 3; ++k) data_->mocap_pos[3 * w.mocap + k] = p[k];
+  }
+}
+
+void World::apply_placements() {
+  for (const auto& pl : options_.place) {
+    const SimObject* obj = nullptr;
+    std::string known;
+    for (const auto& o : objects_) {
+      known += (known.empty() ? "" : ", ") + o.id;
+      if (o.id == pl.id) obj = &o;
+    }
+    if (!obj) throw SimError("cannot place '" + pl.id + "': no such object in '" + scene_file_ + "' (objects: " + known + ")");
+    const int j = model_->body_jntadr[obj->body];
+    if (j < 0 || model_->jnt_type[j] != mjJNT_FREE) throw SimError("cannot place '" + pl.id + "': it has no free joint");
+    mjtNum* q = data_->qpos + model_->jnt_qposadr[j];
+    q[0] = pl.x;
+    q[1] = pl.y;
+    if (pl.yaw_deg == pl.yaw_deg) {
+      const Eigen::Quaterniond r(Eigen::AngleAxisd(pl.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+      q[3] = r.w(), q[4] = r.x(), q[5] = r.y(), q[6] = r.z();
+    }
   }
 }
 

@@ -34,9 +34,19 @@ struct WorldOptions {
   // Relative: each object's appearance — its materials' colour (per channel) and texture repeat
   // (the pattern's scale), or its geom colour without a material — scaled by U(1-j, 1+j).
   double texture_jitter = 0;
+  // Objects put at a given place before the randomisation (an error analysis at known positions):
+  // world x, y in metres, the height as in the scene; yaw in degrees about z (NaN: as in the scene).
+  struct Placement {
+    std::string id;
+    double x = 0, y = 0, yaw_deg = 0;
+    bool operator==(const Placement& o) const {
+      return id == o.id && x == o.x && y == o.y && (yaw_deg == o.yaw_deg || (yaw_deg != yaw_deg && o.yaw_deg != o.yaw_deg));
+    }
+  };
+  std::vector<Placement> place;
   bool operator==(const WorldOptions& o) const {
     return seed == o.seed && pose_jitter_m == o.pose_jitter_m && yaw_jitter_deg == o.yaw_jitter_deg &&
-           light_jitter == o.light_jitter && texture_jitter == o.texture_jitter;
+           light_jitter == o.light_jitter && texture_jitter == o.texture_jitter && place == o.place;
   }
   bool randomised() const {
     return pose_jitter_m > 0 || yaw_jitter_deg > 0 || light_jitter > 0 || texture_jitter > 0;
@@ -131,6 +141,7 @@ class World {
     std::vector<double> t;
     std::vector<Eigen::Vector3d> p;
   };
+  void apply_placements();  // throws SimError for an unknown or fixed object
   void randomise();
   void read_initial_joints();
   void find_actuated_dofs();
