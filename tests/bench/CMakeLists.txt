@@ -60,3 +60,21 @@ if(GRASPFLOW_BUILD_TESTS)
   add_test(NAME graph_bench_quick COMMAND graph_bench --quick)
   set_tests_properties(graph_bench_quick PROPERTIES LABELS bench TIMEOUT 300)
 endif()
+
+# The stereo_rt100 perception (plugins/stereo) at 320x240: stereo_rt100.yaml, its nodes fed by a
+# replay source, against the same chain as a plain loop over the plugins' library functions, on
+# pairs rendered once by the cell's simulated Triclops (stereo_bench.cpp; plugins/stereo/README.md).
+if(TARGET graspflow_stereo_core AND TARGET graspflow_sim)
+  add_executable(stereo_bench stereo_bench.cpp)
+  target_link_libraries(stereo_bench PRIVATE graspflow_core graspflow_stereo_core graspflow_recognition_core
+    graspflow_features_sift graspflow_geometry_core benchmark::benchmark)
+  target_compile_definitions(stereo_bench PRIVATE
+    GRASPFLOW_PLUGIN_DIR="${GRASPFLOW_PLUGIN_OUTPUT_DIR}"
+    GRASPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(stereo_bench graspflow_stereo graspflow_sim)
+  graspflow_warnings(stereo_bench)
+  if(GRASPFLOW_BUILD_TESTS)
+    add_test(NAME stereo_bench_quick COMMAND stereo_bench --quick)
+    set_tests_properties(stereo_bench_quick PROPERTIES LABELS "bench;stereo" TIMEOUT 300)
+  endif()
+endif()

@@ -1,0 +1,56 @@
+// graphs/stereo_rt100.yaml end to end in the simulated cell: the Triclops pair through the whole
+// chain to the simulated RT100, which must lift the cube; and a table with nothing on it, where
+// the arm must not move. One frame a second (triclops.fps = 1): the scene is still until the arm
+// moves, and the pick takes about a minute of simulated time.
+#include <gtest/gtest.h>
+
+#include "graspflow/runtime.hpp"
+
+namespace gf = graspflow;
+
+namespace {
+
+gf::RunResult run_cell(const std::vector<std::string>& sets, std::int64_t frames) {
+  gf::PluginRegistry reg;
+  std::vector<std::string> errors;
+  reg.load_directories({GRASPFLOW_PLUGIN_DIR}, errors);
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  gf::LoadOptions lo;
+  lo.overrides = sets;
+  lo.overrides.push_back("triclops.fps=1");
+  const auto g = gf::load_graph_file(std::string(GRASPFLOW_SOURCE_DIR) + "/graphs/stereo_rt100.yaml", reg, lo);
+  if (!g.ok()) {
+    ADD_FAILURE() << g.diagnostics.front().str();
+    return {};
+  }
+  gf::RunOptions ro;
+  ro.frames = frames;
+  ro.on_log = [](const std::string&, gf::LogLevel, const std::string&) {};
+  return gf::run_graph(*g.model, ro);
+}
+
+double metric(const gf::RunResult& r, const std::string& name, double fallback = -1) {
+  const auto it = r.report.metrics.find(name);
+  return it == r.report.metrics.end() || it->second.count == 0 ? fallback : it->second.mean;
+}
+
+}  // namespace
+
+TEST(StereoRt100Graph, TheRt100LiftsTheCubeTheStereoChainFound) {
+  const gf::RunResult r = run_cell({}, 70);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(metric(r, "grasp_attempts"), 1);
+  EXPECT_EQ(r.report.metrics.at("grasp_success").max, 1) << "the cube was not lifted";
+  // Before the arm moved: the cube located within a few millimetres (bias model applied).
+  EXPECT_LT(r.report.metrics.at("position_error_mm").min, 6.0);
+  EXPECT_NEAR(metric(r, "ground_p1"), 0.187, 0.01) << "the ground line of the cell's tilted camera";
+}
+
+TEST(StereoRt100Graph, NothingOnTheTableMovesNothing) {
+  // Both objects off the table (on the floor out of view): no region, no target, no motion.
+  const gf::RunResult r = run_cell({"world.place=[cube 2 2, cylinder 2 2.3]"}, 6);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(metric(r, "grasp_attempts"), -1);
+  EXPECT_EQ(metric(r, "arm_motion_s"), -1);
+  EXPECT_EQ(metric(r, "recognised", -1), 0);
+}
