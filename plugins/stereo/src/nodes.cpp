@@ -221,6 +221,8 @@ class GroundRemoval : public gf::Node {
       pp.step = p.get<int>("step");
       pp.min_support = p.get<double>("min_support");
       const gf::CameraModel cam = camera_of(d);
+      if (!(d.baseline_m > 0))
+        throw std::invalid_argument("input 'disparity' has no baseline (method plane needs metric points: Z = f B / d)");
       const st::GroundPlane plane = st::fit_ground_plane(d.disparity, cam, d.baseline_m, pp);
       if (plane.found) {
         ctx.record("ground_support", plane.support);
@@ -482,6 +484,7 @@ class BoxModelNode : public gf::Node {
     for (const gf::Detection& r : regions.items) {
       if (r.mask.empty()) throw std::invalid_argument("input 'regions': a region without a mask (region_growing gives them)");
       std::string why;
+      if (!(d.baseline_m > 0)) throw std::invalid_argument("input 'disparity' has no baseline (metric points need Z = f B / d)");
       const auto box = st::fit_box(st::region_points(d.disparity, r.mask, cam, d.baseline_m, *T), bp, &why);
       if (!box) {
         ctx.log(gf::LogLevel::Debug, "region '" + r.label + "' has no box: " + why);

@@ -391,6 +391,18 @@ TEST(GroundRemovalNode, AnEmptyMapIsAClearError) {
   }
 }
 
+TEST(GroundRemovalNode, ThePlaneMethodWithoutABaselineIsAClearError) {
+  // No metric points without a baseline: an error, not a plane fitted to points at the origin.
+  auto node = runner("ground_removal");
+  node.params("{method: plane}");
+  gf::Disparity d = disparity_of(table_with_box(0.05));
+  d.baseline_m = 0;
+  node.push<gf::Disparity>("disparity", d, 1);
+  const auto r = node.run();
+  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(contains(r.error, "input 'disparity' has no baseline")) << r.error;
+}
+
 // ------------------------------------------------------------------ morph_open
 TEST(MorphOpenNode, RemovesThinLeftoversAndKeepsTheObject) {
   cv::Mat d(240, 320, CV_32F, cv::Scalar(kNaN));
