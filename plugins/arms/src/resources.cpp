@@ -236,6 +236,10 @@ Contract TopPickResource::describe() {
   c.param<double>("acceleration", 0.25, "fraction of the arm's joint acceleration limits").range(0.01, 1);
   c.param<std::string>("orientation", "ready", "tool orientation at the grasp: ready ([UR5-Kinect]) or target")
       .one_of({"ready", "target"});
+  c.param<std::string>("approach_path", "line",
+                       "ready -> pre-grasp: a straight line ([UR5-Kinect]) or one joint motion (no Cartesian corners: "
+                       "faster on arms with low acceleration limits); the descent and the retreat are always straight")
+      .one_of({"line", "joint"});
   c.param<double>("motion_timeout", 60.0, "s per motion beyond its planned duration").range(1, 600);
   return c;
 }
@@ -254,6 +258,7 @@ std::shared_ptr<PickStrategy> TopPickResource::create(ResourceContext& ctx) {
   cfg.speed_scale = p.get<double>("speed");
   cfg.acceleration_scale = p.get<double>("acceleration");
   cfg.keep_ready_orientation = p.get<std::string>("orientation") == "ready";
+  cfg.joint_to_pregrasp = p.get<std::string>("approach_path") == "joint";
   cfg.motion_timeout = p.get<double>("motion_timeout");
   return std::make_shared<TopPick>(cfg);
 }

@@ -64,9 +64,18 @@ PickResult TopPick::on_target(PickCell& cell, const PickTarget& target) {
 
   // Plan all of it from the states the arm will be in.
   const JointVector current = arm.joint_state().q;
-  const CartesianPath to_pregrasp = plan_cartesian(ik, ready, pregrasp, cfg_.path);
-  if (!to_pregrasp.complete()) return reject("pre-grasp pose not reachable in a straight line from ready: " + to_pregrasp.error);
-  const CartesianPath descend = plan_cartesian(ik, to_pregrasp.q.back(), grasp, cfg_.path);
+  std::vector<JointVector> to_pregrasp;
+  if (cfg_.joint_to_pregrasp) {
+    // One joint motion: no Cartesian corners, which slow the time law of a long line down.
+    const IkResult q = ik.nearest(pregrasp, ready);
+    if (!q.ok) return reject("pre-grasp pose not reachable: " + q.error);
+    to_pregrasp = {ready, q.q};
+  } else {
+    const CartesianPath line = plan_cartesian(ik, ready, pregrasp, cfg_.path);
+    if (!line.complete()) return reject("pre-grasp pose not reachable in a straight line from ready: " + line.error);
+    to_pregrasp = line.q;
+  }
+  const CartesianPath descend = plan_cartesian(ik, to_pregrasp.back(), grasp, cfg_.path);
   if (!descend.complete()) return reject("grasp pose not reachable in a straight line: " + descend.error);
   std::vector<JointVector> retreat(descend.q.rbegin(), descend.q.rend());
 
@@ -78,7 +87,7 @@ PickResult TopPick::on_target(PickCell& cell, const PickTarget& target) {
   };
   const std::vector<std::pair<std::string, std::vector<JointVector>>> paths = {
       {"ready", {current, ready}},
-      {"pregrasp", to_pregrasp.q},
+      {"pregrasp", to_pregrasp},
       {"descend", descend.q},
       {"retreat", retreat},
       {"return", {retreat.back(), ready}},

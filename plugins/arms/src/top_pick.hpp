@@ -1,5 +1,5 @@
 // top_pick: the top grasp of the UR5-Kinect cell ([UR5-Kinect] §3.5): ready -> open -> straight
-// line to the pre-grasp pose pregrasp_height above the target ([UR5-Kinect]: z + 0.27) -> straight
+// line (or one joint motion: approach_path joint) to the pre-grasp pose pregrasp_height above the target ([UR5-Kinect]: z + 0.27) -> straight
 // descent to the grasp -> close -> straight retreat to the pre-grasp pose -> back to ready.
 //
 // The whole sequence is planned and every trajectory checked by the guard before the first
@@ -24,6 +24,9 @@ struct TopPickConfig {
   double motion_timeout = 60;     // s per motion
   double gripper_timeout = 5;     // s per gripper motion
   bool keep_ready_orientation = true;  // [UR5-Kinect] keeps the ready pose's tool orientation
+  // Ready -> pre-grasp as one joint motion instead of a straight line ([UR5-Kinect]'s); the descent
+  // and the retreat stay straight.
+  bool joint_to_pregrasp = false;
   CartesianPathOptions path;
 };
 

@@ -84,6 +84,33 @@ TEST(TopPick, RunsTheUr5KinectSequenceOnTheIdealArm) {
   EXPECT_FALSE(o.holding);  // the ideal gripper was given no object
 }
 
+TEST(TopPick, AJointApproachReachesTheSamePreGraspAndStillDescendsStraight) {
+  const RobotModel m = ur5_with_tcp();
+  IdealCell line_cell(cell_guard(m)), joint_cell(cell_guard(m));
+  TopPickConfig cfg = ur5_kinect_config();
+  TopPick line(cfg);
+  cfg.joint_to_pregrasp = true;
+  TopPick joint(cfg);
+  line.prepare(line_cell.cell);
+  joint.prepare(joint_cell.cell);
+  const PickResult a = line.on_target(line_cell.cell, target_at(0.4, 0.2, 0.22));
+  const PickResult b = joint.on_target(joint_cell.cell, target_at(0.4, 0.2, 0.22));
+  ASSERT_EQ(b.status, PickResult::Status::Done) << b.message;
+  EXPECT_EQ(b.steps, a.steps);
+  const auto& tl = line_cell.arm.trajectories();
+  const auto& tj = joint_cell.arm.trajectories();
+  ASSERT_EQ(tj.size(), 5u);
+  const Eigen::Vector3d pre(0.4, 0.2, 0.22 + 0.27), at(0.4, 0.2, 0.22);
+  EXPECT_LT((m.fk(tj[1].q.back()).translation() - pre).norm(), 1e-6);
+  // A joint motion: the TCP leaves the straight line on the way (it is a line only in joint space)...
+  const JointVector mid = tj[1].q[tj[1].q.size() / 2], half = 0.5 * (tj[1].q.front() + tj[1].q.back());
+  EXPECT_LT((mid - half).norm(), 0.05);
+  // ...and no slower than the line, whose waypoint corners slow the time law down.
+  EXPECT_LE(tj[1].duration(), tl[1].duration() + 1e-9);
+  expect_straight(m, tj[2], pre, at);
+  expect_straight(m, tj[3], at, pre);
+}
+
 TEST(TopPick, HoldingComesFromTheGripper) {
   IdealCell c(cell_guard(ur5_with_tcp()));
   c.hand.close_on(0.05);

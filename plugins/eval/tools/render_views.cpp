@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   std::string scene, camera = "kinect", object, out_dir, plugin_dir;
   std::vector<double> offset{0, 0, 0, 0, 0, 0};
   int count = 12;
+  int width = 640, height = 480;
   std::int64_t seed = 0;
   double yaw_jitter = 0, light_jitter = 0, rgb_noise = 0, turn_step = 0;
   int erode = 0;
@@ -49,6 +50,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(0, 50));
   app.add_option("--light-jitter", light_jitter, "relative light intensity jitter")->capture_default_str();
   app.add_option("--rgb-noise", rgb_noise, "colour noise, grey levels")->capture_default_str();
+  app.add_option("--width", width, "image width, px (the size the recognising camera sees the object at matters)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--height", height, "image height, px")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--plugin-path", plugin_dir, "directory of libgraspflow_sim.so (default: the search path)");
   app.add_option("--out", out_dir, "output directory")->required();
   CLI11_PARSE(app, argc, argv);
@@ -64,7 +68,8 @@ int main(int argc, char** argv) {
     const std::string graph = "graph: render_views\nresources:\n  world: {type: sim_world, params: {scene: '" +
                               fs::absolute(scene).string() + "', yaw_jitter: " + std::to_string(yaw_jitter) +
                               ", light_jitter: " + std::to_string(light_jitter) + "}}\nnodes:\n  camera: {type: sim_rgbd_camera, "
-                              "params: {camera: " + camera + ", rgb_noise: " + std::to_string(rgb_noise) + ", count: 1}}\nedges: []\n";
+                              "params: {camera: " + camera + ", rgb_noise: " + std::to_string(rgb_noise) + ", count: 1, width: " +
+                              std::to_string(width) + ", height: " + std::to_string(height) + "}}\nedges: []\n";
     Eigen::Vector3d size = Eigen::Vector3d::Zero();
     for (int i = 0; i < count; ++i) {
       char off[200];
