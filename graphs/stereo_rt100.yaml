@@ -13,8 +13,9 @@ resources:
   # straight line from there to the board stays clear of the column (the elbow cannot fold past
   # 150 deg: the 0.14 m around the column are out of reach)
   pick:    {type: top_pick, params: {ready: [0.4, -1.5, 0, 0, 0, 0], pregrasp_height: 0.10, open_width: 0.1,
-                                     grasp_width: 0.0, gripper_force: 40, speed: 1.0, acceleration: 1.0,
-                                     orientation: target, jump_threshold: 0.5}}
+                                     grasp_width: 0.0, gripper_force: 40, speed: 0.5, acceleration: 0.5,
+                                     orientation: target, jump_threshold: 0.5,
+                                     approach_path: joint}}
 nodes:
   box:     {type: box_model, params: {target_frame: rt100_base, surface_z: 0.0, gripper_length: 0.06,
                                       max_width: 0.1, bias: "${bias}", labels: ["${object}"]}}

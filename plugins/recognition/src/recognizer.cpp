@@ -70,6 +70,7 @@ Recognition Recognizer::describe(const Hypothesis& h, const std::vector<Match>& 
     const cv::Point2d c = cv::Point2d(f.keypoints[static_cast<std::size_t>(m.image)].pt) - lin.apply(mf.offset);
     r.proposed_centres.push_back(c);
     r.relative_depths.push_back(mf.depth);
+    r.inlier_pixels.emplace_back(f.keypoints[static_cast<std::size_t>(m.image)].pt);
     xs.push_back(c.x);
     ys.push_back(c.y);
   }

@@ -32,6 +32,7 @@ struct Recognition {
   double score = 0;       // inliers / ratio-test matches to that view
   std::vector<cv::Point2d> proposed_centres;  // one per inlier ([ToF-handover] §II.D)
   std::vector<float> relative_depths;        // the inliers' model depths (NaN: unknown), same order
+  std::vector<cv::Point2d> inlier_pixels;    // where the inliers were seen in the image, same order
 };
 
 class Recognizer {

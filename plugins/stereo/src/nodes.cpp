@@ -20,7 +20,9 @@
 //     - camera.left -> find.image
 //     - find.regions -> box.regions
 //     - open.disparity -> box.disparity
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "box_model.hpp"
@@ -335,6 +337,9 @@ class SiftDatabaseMatch : public gf::Node {
     c.param<std::int64_t>("octave_layers", 5, "SIFT (same as the models' training)").range(1, 20);
     c.param<double>("edge_threshold", 20, "SIFT (same as the models' training)").range(1, 1000);
     c.param<bool>("keep_unknown", false, "also pass regions no model matched (label 'unknown')");
+    c.param<bool>("split", true,
+                  "a region in which two or more objects are found (touching at nearly one depth) is split: each "
+                  "pixel goes to the object with the nearest inlier feature");
     return c;
   }
 
@@ -357,6 +362,7 @@ class SiftDatabaseMatch : public gf::Node {
       }
     }
     if (recognizers_.empty()) throw std::invalid_argument("parameter 'models' names no model");
+    split_ = p.get<bool>("split");
   }
 
   void process(gf::NodeContext& ctx) override {
@@ -376,33 +382,75 @@ class SiftDatabaseMatch : public gf::Node {
       cv::Mat mask;
       if (!r.mask.empty() && r.mask.size() == grey.size()) cv::dilate(r.mask, mask, cv::Mat(), cv::Point(-1, -1), margin);
       const gf::Features f = sift_->detect(grey, roi, mask);
-      int best = -1;
-      graspflow::recognition::Recognition found;
+      // Every object of the database found in the region: touching objects at nearly the same
+      // depth grow into one region ([Stereo-RT100] §4.2 separates them only by depth).
+      std::vector<std::pair<int, graspflow::recognition::Recognition>> found;
       for (std::size_t m = 0; m < recognizers_.size(); ++m) {
         const auto rec = recognizers_[m]->recognize(f);
-        if (!rec.empty() && (best < 0 || rec.front().hypothesis.inliers.size() > found.hypothesis.inliers.size()))
-          best = int(m), found = rec.front();
+        if (!rec.empty()) found.emplace_back(int(m), rec.front());
       }
-      gf::Detection d = r;
-      if (best < 0) {
+      std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
+        return a.second.hypothesis.inliers.size() > b.second.hypothesis.inliers.size();
+      });
+      if (found.empty()) {
         if (!ctx.params().get<bool>("keep_unknown")) continue;
+        gf::Detection d = r;
         d.label = "unknown";
         d.score = 0;
-      } else {
-        d.label = recognizers_[std::size_t(best)]->model().name;
-        d.class_id = best;
-        d.score = double(found.hypothesis.inliers.size());
+        out.items.push_back(std::move(d));
+        continue;
+      }
+      // Two or more objects in one region (touching at nearly one depth, which region growing
+      // cannot separate): each region pixel goes to the object with the nearest inlier feature,
+      // the features being where each object's texture was recognised.
+      std::vector<cv::Mat> nearest;  // per object: distance to its nearest inlier, px
+      if (found.size() > 1 && !r.mask.empty() && split_) {
+        for (const auto& fo : found) {
+          cv::Mat seeds(r.mask.size(), CV_8U, cv::Scalar(255)), dist;
+          for (const auto& q : fo.second.inlier_pixels) {
+            const cv::Point pt(int(std::lround(q.x)), int(std::lround(q.y)));
+            if (pt.inside(cv::Rect(0, 0, seeds.cols, seeds.rows))) seeds.at<std::uint8_t>(pt) = 0;
+          }
+          cv::distanceTransform(seeds, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+          nearest.push_back(dist);
+        }
+      }
+      for (std::size_t k = 0; k < found.size(); ++k) {
+        const auto& [m, rec] = found[k];
+        gf::Detection d = r;
+        d.label = recognizers_[std::size_t(m)]->model().name;
+        d.class_id = m;
+        d.score = double(rec.hypothesis.inliers.size());
+        if (!nearest.empty()) {
+          cv::Mat own = r.mask.clone();  // a new Mat: d.mask still shares the received region's pixels
+          for (int y = 0; y < own.rows; ++y) {
+            auto* o = own.ptr<std::uint8_t>(y);
+            for (int x = 0; x < own.cols; ++x) {
+              if (!o[x]) continue;
+              const float mine = nearest[k].at<float>(y, x);
+              for (std::size_t j = 0; j < nearest.size(); ++j)
+                if (j != k && (nearest[j].at<float>(y, x) < mine || (nearest[j].at<float>(y, x) == mine && j < k))) {
+                  o[x] = 0;
+                  break;
+                }
+            }
+          }
+          if (cv::countNonZero(own) == 0) continue;
+          d.mask = own;
+          d.box = cv::Rect2d(cv::boundingRect(own));
+          ctx.log(gf::LogLevel::Debug, "one region holds " + std::to_string(found.size()) + " objects: split by their features");
+        }
         gf::ObjectPose o;
         o.id = d.label;
-        o.pixel = found.centre;
-        o.scale = found.scale;
-        o.angle_deg = found.angle_deg;
+        o.pixel = rec.centre;
+        o.scale = rec.scale;
+        o.angle_deg = rec.angle_deg;
         o.box = d.box;
-        o.inliers = int(found.hypothesis.inliers.size());
-        o.confidence = found.score;
+        o.inliers = int(rec.hypothesis.inliers.size());
+        o.confidence = rec.score;
         objects.objects.push_back(o);
+        out.items.push_back(std::move(d));
       }
-      out.items.push_back(std::move(d));
     }
     ctx.record("recognised", double(objects.objects.size()));
     ctx.emit("regions", std::move(out));
@@ -412,6 +460,7 @@ class SiftDatabaseMatch : public gf::Node {
  private:
   std::unique_ptr<graspflow::features::SiftExtractor> sift_;
   std::vector<std::unique_ptr<graspflow::recognition::Recognizer>> recognizers_;
+  bool split_ = true;
 };
 
 // ------------------------------------------------------------------ box_model

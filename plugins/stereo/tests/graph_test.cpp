@@ -4,13 +4,19 @@
 // moves, and the pick takes about a minute of simulated time.
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <map>
+
 #include "graspflow/runtime.hpp"
+#include "graspflow/types/ground_truth.hpp"
+#include "graspflow/types/object_poses.hpp"
 
 namespace gf = graspflow;
 
 namespace {
 
-gf::RunResult run_cell(const std::vector<std::string>& sets, std::int64_t frames) {
+gf::RunResult run_cell(const std::vector<std::string>& sets, std::int64_t frames,
+                       std::map<std::string, std::function<void(const gf::Packet&)>> observe = {}) {
   gf::PluginRegistry reg;
   std::vector<std::string> errors;
   reg.load_directories({GRASPFLOW_PLUGIN_DIR}, errors);
@@ -25,6 +31,7 @@ gf::RunResult run_cell(const std::vector<std::string>& sets, std::int64_t frames
   }
   gf::RunOptions ro;
   ro.frames = frames;
+  ro.observe = std::move(observe);
   ro.on_log = [](const std::string&, gf::LogLevel, const std::string&) {};
   return gf::run_graph(*g.model, ro);
 }
@@ -53,4 +60,26 @@ TEST(StereoRt100Graph, NothingOnTheTableMovesNothing) {
   EXPECT_EQ(metric(r, "grasp_attempts"), -1);
   EXPECT_EQ(metric(r, "arm_motion_s"), -1);
   EXPECT_EQ(metric(r, "recognised", -1), 0);
+}
+
+TEST(StereoRt100Graph, TouchingObjectsAtOneDepthAreSplitByTheirFeatures) {
+  // The cylinder beside the cube, touching it, at the same distance from the camera: region
+  // growing gives one region; the SIFT features of each object split it.
+  gf::ObjectPoses last;
+  gf::GroundTruth truth;
+  const gf::RunResult r = run_cell({"world.place=[cube 0.36 0.0 10, cylinder 0.2865 0.0]", "box.labels=[no_grasp]"}, 4,
+                                   {{"box.objects", [&](const gf::Packet& p) { last = p.get<gf::ObjectPoses>(); }},
+                                    {"triclops.ground_truth", [&](const gf::Packet& p) { truth = p.get<gf::GroundTruth>(); }}});
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.report.metrics.at("regions").min, 1) << "the two objects touch: one region";
+  const Eigen::Vector3d base(0, 0, 0.75);  // rt100_base in the world (graphs/stereo_rt100/cell.yaml)
+  for (const std::string id : {"cube", "cylinder"}) {
+    SCOPED_TRACE(id);
+    const gf::ObjectPose* found = nullptr;
+    for (const auto& o : last.objects)
+      if (o.id == id) found = &o;
+    ASSERT_TRUE(found) << "not located";
+    for (const auto& g : truth.objects)
+      if (g.id == id) EXPECT_LT((found->pose.translation() - (g.pose_world.translation() - base)).norm(), 0.012);
+  }
 }

@@ -204,7 +204,7 @@ int main(int argc, char** argv) {
         // One frame a second: the pick takes about a minute of simulated time and the scene is
         // still until the arm moves, so the frames between tell nothing new.
         sets.push_back("triclops.fps=1");
-        const auto r = st::tools::run_observed(reg, o.graph, sets, 75, {});
+        const auto r = st::tools::run_observed(reg, o.graph, sets, 100, {});
         const auto it = r.report.metrics.find("grasp_success");
         const bool ok = it != r.report.metrics.end() && it->second.count > 0 && it->second.max > 0.5;
         success += ok;
