@@ -38,7 +38,7 @@ add_dependencies(graspflow-stereo-figures graspflow_stereo)
 
 # `graspflow stereo-errors`: the error analysis at the 21 board locations and the bias fit.
 add_executable(graspflow-stereo-errors tools/stereo_errors.cpp)
-target_link_libraries(graspflow-stereo-errors PRIVATE graspflow_core graspflow_stereo_core CLI11::CLI11)
+target_link_libraries(graspflow-stereo-errors PRIVATE graspflow_core graspflow_stereo_core opencv_imgproc opencv_imgcodecs CLI11::CLI11)
 graspflow_warnings(graspflow-stereo-errors)
 install(TARGETS graspflow-stereo-errors RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_dependencies(graspflow-stereo-errors graspflow_stereo)

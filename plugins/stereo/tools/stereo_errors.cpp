@@ -17,6 +17,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "box_model.hpp"
 #include "graspflow/types/ground_truth.hpp"
 #include "graspflow/types/object_poses.hpp"
@@ -88,6 +91,49 @@ struct Stats {
     return s;
   }
 };
+
+// Stem plots like [Stereo-RT100] Figs. 9–12: per object and axis, the error at each of the 21
+// placements before (red) and after (green) the correction, +-10 mm.
+void plot(const std::vector<Placement>& all, bool after, const std::string& path) {
+  const int w = 420, h = 180, m = 30;
+  std::vector<cv::Mat> panels;
+  for (const std::string object : {"cube", "cylinder"})
+    for (int axis = 0; axis < 3; ++axis) {
+      cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+      const double range = 0.012;  // m shown each side of 0
+      auto y_of = [&](double e) { return int(std::lround(h / 2.0 - std::clamp(e / range, -1.0, 1.0) * (h / 2.0 - 12))); };
+      cv::line(img, {m, h / 2}, {w - 8, h / 2}, cv::Scalar(0, 0, 0), 1);
+      for (const double g : {-0.01, -0.005, 0.005, 0.01})
+        cv::line(img, {m, y_of(g)}, {w - 8, y_of(g)}, cv::Scalar(225, 225, 225), 1);
+      cv::putText(img, "+10", {2, y_of(0.01) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.33, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      cv::putText(img, "-10", {2, y_of(-0.01) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.33, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      const std::string title = object + " " + "xyz"[axis] + " error (mm) at the 21 placements";
+      cv::putText(img, title, {m, 12}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      int k = 0;
+      for (const auto& p : all) {
+        if (p.object != object) continue;
+        const int x = m + 8 + k++ * (w - m - 24) / 20;
+        if (!p.found) {
+          cv::drawMarker(img, {x, h / 2}, cv::Scalar(128, 128, 128), cv::MARKER_TILTED_CROSS, 6, 1);
+          continue;
+        }
+        const double before = (p.estimate - p.truth)[axis];
+        cv::line(img, {x - 2, h / 2}, {x - 2, y_of(before)}, cv::Scalar(0, 0, 220), 1);
+        cv::circle(img, {x - 2, y_of(before)}, 2, cv::Scalar(0, 0, 220), cv::FILLED);
+        if (after && p.corrected_found) {
+          const double a = (p.corrected - p.truth)[axis];
+          cv::line(img, {x + 2, h / 2}, {x + 2, y_of(a)}, cv::Scalar(0, 160, 0), 1);
+          cv::circle(img, {x + 2, y_of(a)}, 2, cv::Scalar(0, 160, 0), cv::FILLED);
+        }
+      }
+      panels.push_back(img);
+    }
+  cv::Mat top, bottom, out;
+  cv::hconcat(std::vector<cv::Mat>(panels.begin(), panels.begin() + 3), top);
+  cv::hconcat(std::vector<cv::Mat>(panels.begin() + 3, panels.end()), bottom);
+  cv::vconcat(top, bottom, out);
+  cv::imwrite(path, out);
+}
 
 std::string mm(double m) {
   char b[32];
@@ -216,9 +262,10 @@ int main(int argc, char** argv) {
                     success, o.picks, o.picks);
       picks = b;
     }
+    if (!o.only_picks) plot(all, fitting, (fs::path(o.out) / "errors.png").string());
     std::ofstream(fs::path(o.out) / "errors.md") << "## Summary\n\n" << summary.str() << picks << "\n## Per placement (mm)\n\n" << md.str();
     std::printf("%s%s", summary.str().c_str(), picks.c_str());
-    std::printf("tables: %s/errors.md, %s/errors.csv%s%s\n", o.out.c_str(), o.out.c_str(), fitting ? "; bias model: " : "",
+    std::printf("tables: %s/errors.md, %s/errors.csv, plot %s/errors.png%s%s\n", o.out.c_str(), o.out.c_str(), o.out.c_str(), fitting ? "; bias model: " : "",
                 fitting ? o.fit.c_str() : "");
     if (missed) std::printf("%d of %zu placements: object not found\n", missed, all.size());
   } catch (const std::exception& e) {
