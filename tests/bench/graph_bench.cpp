@@ -30,6 +30,7 @@
 #include <string>
 #include <thread>
 
+#include "bench_stats.hpp"
 #include "buffer_pool.hpp"  // the core's frame-buffer pool, for the plain loop
 #include "graspflow/runtime.hpp"
 #include "kernels.hpp"
@@ -73,20 +74,8 @@ struct NodeletRunResult {
 };
 std::string g_current;  // the benchmark running now (set by the wrapper main() registers)
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-double cv_percent(const std::vector<double>& v) {
-  if (v.size() < 2) return 0;
-  double mean = 0, sq = 0;
-  for (double x : v) mean += x;
-  mean /= static_cast<double>(v.size());
-  for (double x : v) sq += (x - mean) * (x - mean);
-  return mean > 0 ? 100.0 * std::sqrt(sq / static_cast<double>(v.size() - 1)) / mean : 0;
-}
+using graspflow::bench::cv_percent;
+using graspflow::bench::median;
 
 // Times one repetition of `body`, which processes `n` frames.
 template <class F>

@@ -37,6 +37,7 @@
 #include "graspflow/runtime.hpp"
 #include "graspflow/types/detections.hpp"
 #include "graspflow/types/grasp_targets.hpp"
+#include "bench_stats.hpp"
 #include "graspflow/types/image.hpp"
 #include "graspflow/types/object_poses.hpp"
 #include "pixel_to_world.hpp"
@@ -310,20 +311,8 @@ struct Samples {
 std::map<std::string, Samples> g_samples;
 std::string g_current;
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-double cv_percent(const std::vector<double>& v) {
-  if (v.size() < 2) return 0;
-  double mean = 0, sq = 0;
-  for (double x : v) mean += x;
-  mean /= double(v.size());
-  for (double x : v) sq += (x - mean) * (x - mean);
-  return mean > 0 ? 100.0 * std::sqrt(sq / double(v.size() - 1)) / mean : 0;
-}
+using graspflow::bench::cv_percent;
+using graspflow::bench::median;
 
 void record(benchmark::State& state, double seconds, double cpu, const FrameOutcome& totals) {
   state.SetIterationTime(seconds);

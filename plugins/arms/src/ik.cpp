@@ -19,11 +19,7 @@ constexpr double kClampTol = 1e-9;
 // |sin q5| below this is the wrist singularity (joints 2, 3, 4 and 6 parallel): q6 is free.
 constexpr double kWristSingular = 1e-10;
 
-double wrap(double a) {
-  a = std::fmod(a + kPi, kTwoPi);
-  if (a <= 0) a += kTwoPi;
-  return a - kPi;
-}
+double wrap(double a) { return wrap_angle(a); }
 bool clamp_unit(double& v) {
   if (v > 1 + kClampTol || v < -1 - kClampTol || !std::isfinite(v)) return false;
   v = std::max(-1.0, std::min(1.0, v));
@@ -36,6 +32,12 @@ std::string fmt(double v) {
   return s.str();
 }
 }  // namespace
+
+double wrap_angle(double a) {
+  a = std::fmod(a + kPi, kTwoPi);
+  if (a <= 0) a += kTwoPi;
+  return a - kPi;
+}
 
 double position_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return (a.translation() - b.translation()).norm();

@@ -44,6 +44,9 @@ class IkSolver {
 // limits. False when some joint has no such value.
 bool unwrap_near(const RobotModel& model, const JointVector& reference, JointVector& q);
 
+// An angle wrapped to (-pi, pi].
+double wrap_angle(double a);
+
 // Position (m) and rotation (rad) error between two poses.
 double position_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);
 double rotation_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);

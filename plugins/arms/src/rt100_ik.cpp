@@ -16,11 +16,7 @@ constexpr double kWristSingular = 1e-10;
 // is free (with equal links the elbow folds back onto the axis).
 constexpr double kAxisSingular = 1e-12;
 
-double wrap(double a) {
-  a = std::fmod(a + kPi, kTwoPi);
-  if (a <= 0) a += kTwoPi;
-  return a - kPi;
-}
+double wrap(double a) { return wrap_angle(a); }
 std::string fmt(double v) {
   std::ostringstream s;
   s.precision(4);
