@@ -80,6 +80,8 @@ TEST(StereoRt100Graph, TouchingObjectsAtOneDepthAreSplitByTheirFeatures) {
       if (o.id == id) found = &o;
     ASSERT_TRUE(found) << "not located";
     for (const auto& g : truth.objects)
-      if (g.id == id) EXPECT_LT((found->pose.translation() - (g.pose_world.translation() - base)).norm(), 0.012);
+      if (g.id == id) {
+        EXPECT_LT((found->pose.translation() - (g.pose_world.translation() - base)).norm(), 0.012);
+      }
   }
 }
