@@ -24,6 +24,12 @@ if(GRASPFLOW_SANITIZE)
   if(GRASPFLOW_SANITIZE MATCHES "undefined")
     add_compile_options(-fno-sanitize-recover=undefined)
   endif()
+  if(GRASPFLOW_SANITIZE MATCHES "address")
+    # Under ASan, Eigen stops trusting malloc's 16-byte alignment and pads its own allocations
+    # (a "handmade" allocator); the Debian libraries built without ASan (PCL) free such memory
+    # with plain free(): a bad free in ASan builds only. Keep Eigen's Release behaviour.
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
 endif()
 
 # One layout for the build tree and the install tree: bin/, lib/, lib/graspflow/plugins/.

@@ -16,5 +16,9 @@ frames:
   - {parent: rt100_base, child: triclops_optical, translation: [0.35, -0.45, 0.40],
      quaternion: [-0.9122393754006034, 0, 0, 0.40965756671727305]}
 nodes:
-  # 4 Hz as the paper's head after the Triclops SDK; images with 1.5 grey levels of sensor noise
-  triclops: {type: sim_stereo_camera, params: {camera: triclops, baseline: 0.10, noise: 1.5, seed: "${seed}"}}
+  # 4 Hz as the paper's head after the Triclops SDK. Two cameras that differ a little, as the
+  # paper's did ([Stereo-RT100] §4.2: "each camera generates slightly different image from the
+  # others"): the right view 5% brighter, both 20% darker at the corners, 1.5 grey levels of
+  # noise each (chosen values, not measured on a Triclops; sensor models: docs/simulator.md)
+  triclops: {type: sim_stereo_camera, params: {camera: triclops, baseline: 0.10, noise: 1.5, gain_difference: 0.05,
+                                               vignetting: 0.2, seed: "${seed}"}}

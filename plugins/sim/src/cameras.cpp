@@ -120,8 +120,28 @@ Contract StereoCamera::describe() {
   c.param<double>("baseline", 0.10, "distance between the two optical centres, m").range(1e-4, 10);
   c.param<std::int64_t>("supersample", 3, "sub-pixels per pixel side, area-averaged: sensor-like sub-pixel edges").range(1, 8);
   c.param<double>("noise", 0.0, "image noise, 1 sigma in grey levels, independent per view").at_least(0);
+  // [Stereo-RT100] §4.2: "each camera generates slightly different image from the others".
+  c.param<double>("gain_difference", 0.0, "the right view's brightness x (1 + this) against the left").range(-0.5, 0.5);
+  c.param<double>("vignetting", 0.0,
+                  "brightness falls to 1 - this at the image corners (x (1 - v r^2), r = 1 at a corner), both views")
+      .range(0, 0.9);
   return c;
 }
+
+namespace {
+// Gain and radial fall-off of one view, before the sensor noise.
+void shade(cv::Mat& grey, double gain, double vignetting) {
+  if (gain == 1.0 && vignetting <= 0) return;
+  const double cx = (grey.cols - 1) / 2.0, cy = (grey.rows - 1) / 2.0, r2max = cx * cx + cy * cy;
+  for (int y = 0; y < grey.rows; ++y) {
+    auto* row = grey.ptr<unsigned char>(y);
+    for (int x = 0; x < grey.cols; ++x) {
+      const double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / r2max;
+      row[x] = cv::saturate_cast<unsigned char>(row[x] * gain * (1 - vignetting * r2));
+    }
+  }
+}
+}  // namespace
 
 void StereoCamera::start(NodeContext& ctx) {
   const int s = int(ctx.params().get<std::int64_t>("supersample"));
@@ -160,6 +180,9 @@ void StereoCamera::process(NodeContext& ctx) {
   GroundTruth gt = ground_truth(left_req, left, cam);
 
   auto rng = frame_rng(ctx);
+  const double vignetting = p.get<double>("vignetting");
+  shade(left_grey, 1.0, vignetting);
+  shade(right_grey, 1.0 + p.get<double>("gain_difference"), vignetting);
   add_image_noise(left_grey, p.get<double>("noise"), rng);
   add_image_noise(right_grey, p.get<double>("noise"), rng);
   // `calibration` is the left camera's: the left image and the disparity (of the left view) carry

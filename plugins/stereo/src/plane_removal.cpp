@@ -15,14 +15,17 @@ namespace graspflow::stereo {
 GroundPlane fit_ground_plane(const cv::Mat& disparity, const CameraModel& camera, double baseline_m, const PlaneParams& p) {
   GroundPlane g;
   if (disparity.type() != CV_32FC1) throw std::invalid_argument("disparity must be CV_32F");
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  // On the stack, lent to PCL without ownership: a cloud from `new` here is deleted through a
+  // shared_ptr inside PCL's library, where new and delete do not pair up (ASan: new vs free).
+  pcl::PointCloud<pcl::PointXYZ> points;
+  const pcl::PointCloud<pcl::PointXYZ>* cloud = &points;
   const double fb = camera.fx * baseline_m;
   for (int y = 0; y < disparity.rows; y += p.step)
     for (int x = 0; x < disparity.cols; x += p.step) {
       const float d = disparity.at<float>(y, x);
       if (!valid_disparity(d)) continue;
       const Eigen::Vector3d q = camera.unproject(x, y, fb / d);
-      cloud->push_back(pcl::PointXYZ(float(q.x()), float(q.y()), float(q.z())));
+      points.push_back(pcl::PointXYZ(float(q.x()), float(q.y()), float(q.z())));
     }
   if (cloud->size() < 3) {
     g.why = "fewer than 3 points with a disparity";
@@ -34,7 +37,7 @@ GroundPlane fit_ground_plane(const cv::Mat& disparity, const CameraModel& camera
   seg.setMethodType(pcl::SAC_RANSAC);
   seg.setDistanceThreshold(p.distance);
   seg.setMaxIterations(p.max_iterations);
-  seg.setInputCloud(cloud);
+  seg.setInputCloud(pcl::PointCloud<pcl::PointXYZ>::ConstPtr(cloud, [](const pcl::PointCloud<pcl::PointXYZ>*) {}));
   pcl::PointIndices inliers;
   pcl::ModelCoefficients coefficients;
   seg.segment(inliers, coefficients);
