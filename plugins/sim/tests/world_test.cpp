@@ -74,6 +74,28 @@ TEST(SimWorld, RandomisationIsSeeded) {
   EXPECT_LE(std::abs(jitter.y()), 0.05);
 }
 
+TEST(SimWorld, PlacedObjectsAreWhereTheyWereToldAndUnknownOnesAreAnError) {
+  gs::WorldOptions o;
+  o.place.push_back({"wood_cube", 0.35, -0.1, 90});
+  gs::World world(scene("ur5_kinect.xml"), o);
+  auto d = world.make_data();
+  world.state_at(0, d.get());
+  const Eigen::Isometry3d p = world.body_pose(d.get(), world.body_id("obj_wood_cube"));
+  EXPECT_NEAR(p.translation().x(), 0.35, 1e-9);
+  EXPECT_NEAR(p.translation().y(), -0.1, 1e-9);
+  EXPECT_NEAR(p.translation().z(), 0.22, 0.005) << "the height stays the scene's";
+  EXPECT_NEAR(std::atan2(p.linear()(1, 0), p.linear()(0, 0)), M_PI / 2, 1e-6);
+  gs::WorldOptions bad;
+  bad.place.push_back({"no_such_object", 0, 0, 0});
+  try {
+    gs::World w(scene("ur5_kinect.xml"), bad);
+    FAIL() << "no error";
+  } catch (const gs::SimError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot place 'no_such_object'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("wood_cube"), std::string::npos) << "names the objects there are";
+  }
+}
+
 TEST(SimMounts, EyeInHandBodyMountEqualsTheFlangeCameraAndTheRigKeepsItsBaseline) {
   auto pose = [](const std::string& type, const std::string& file, const std::string& mount) {
     auto runner = sim_test::plugin_node(type);
