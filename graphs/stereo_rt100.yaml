@@ -17,7 +17,9 @@ resources:
                                      orientation: target, jump_threshold: 0.5,
                                      approach_path: joint}}
 nodes:
-  box:     {type: box_model, params: {target_frame: rt100_base, surface_z: 0.0, gripper_length: 0.06,
+  # trim 5%: the extents ignore the outermost 5% of the points each side (smeared disparity at
+  # the region's edges); measured against 2% on the 42 placements (docs/setups/stereo_rt100.md)
+  box:     {type: box_model, params: {target_frame: rt100_base, surface_z: 0.0, gripper_length: 0.06, trim: 0.05,
                                       max_width: 0.1, bias: "${bias}", labels: ["${object}"]}}
   arm:     {type: arm_pick_sink, params: {arm: rt100, gripper: gripper, strategy: pick, base_frame: rt100_base}}
   error:   {type: pose_error, params: {object: "${object}"}}
