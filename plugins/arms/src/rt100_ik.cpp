@@ -8,7 +8,6 @@ namespace graspflow::arms {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2 * kPi;
 constexpr double kClampTol = 1e-9;
 // |sin(pitch)| below this: the tool axis is vertical and only roll - yaw is determined.
 constexpr double kWristSingular = 1e-10;
