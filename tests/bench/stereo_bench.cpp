@@ -232,10 +232,6 @@ class PlainChain {
       gp.iterations = ground_.get<int>("iterations");
       gp.min_support = ground_.get<double>("min_support");
       gp.seed = std::uint64_t(frame + 1);
-      double max_d = 0;
-      cv::Mat valid = averaged == averaged;  // not NaN
-      cv::minMaxLoc(averaged, nullptr, &max_d, nullptr, nullptr, valid);
-      gp.max_disparity = std::max(1, int(std::ceil(max_d)) + 1);
       const st::GroundLine line = st::fit_ground_line(averaged, gp);
       if (line.found) objects = st::remove_ground(averaged, line, ground_.get<double>("threshold"), ground_.get<bool>("drop_below"));
     } else {

@@ -101,18 +101,7 @@ class ViewClusterRecognizer : public gf::Node {
     dets.frame_id = f.frame_id;
     dets.image_size = f.image_size;
     for (const auto& r : recognizer_->recognize(f)) {
-      gf::ObjectPose o;
-      o.id = model.name;
-      o.size = model.object_size;
-      o.confidence = r.score;
-      o.pixel = r.centre;
-      o.scale = r.scale;
-      o.angle_deg = r.angle_deg;
-      o.box = r.bounds;
-      o.inliers = static_cast<int>(r.hypothesis.inliers.size());
-      for (std::size_t i = 0; i < r.proposed_centres.size(); ++i)
-        o.votes.push_back({r.proposed_centres[i], i < r.relative_depths.size() ? r.relative_depths[i] : NAN});
-      objects.objects.push_back(o);
+      objects.objects.push_back(rec::image_pose(r, model));
       gf::Detection d;
       d.class_id = 0;
       d.label = model.name;

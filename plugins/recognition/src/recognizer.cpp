@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 namespace graspflow::recognition {
@@ -87,6 +88,22 @@ Recognition Recognizer::describe(const Hypothesis& h, const std::vector<Match>& 
   r.score = static_cast<double>(h.inliers.size()) / std::max(1, per_view[static_cast<std::size_t>(h.view)]);
   r.hypothesis = h;
   return r;
+}
+
+ObjectPose image_pose(const Recognition& r, const ViewModel& model) {
+  ObjectPose o;
+  o.id = model.name;
+  o.size = model.object_size;
+  o.confidence = r.score;
+  o.pixel = r.centre;
+  o.scale = r.scale;
+  o.angle_deg = r.angle_deg;
+  o.box = r.bounds;
+  o.inliers = static_cast<int>(r.hypothesis.inliers.size());
+  for (std::size_t i = 0; i < r.proposed_centres.size(); ++i)
+    o.votes.push_back({r.proposed_centres[i], i < r.relative_depths.size() ? r.relative_depths[i]
+                                                                             : std::numeric_limits<double>::quiet_NaN()});
+  return o;
 }
 
 }  // namespace graspflow::recognition

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "graspflow/types/features.hpp"
+#include "graspflow/types/object_poses.hpp"
 #include "matching.hpp"
 #include "model.hpp"
 
@@ -34,6 +35,11 @@ struct Recognition {
   std::vector<float> relative_depths;        // the inliers' model depths (NaN: unknown), same order
   std::vector<cv::Point2d> inlier_pixels;    // where the inliers were seen in the image, same order
 };
+
+// The image-plane pose of a recognition of `model`: id and size the model's, pixel = the centre the
+// inliers propose, scale, angle, box = the outline's bounds, inliers, confidence = score, and one
+// vote per inlier ([ToF-handover] §II.D).
+ObjectPose image_pose(const Recognition& r, const ViewModel& model);
 
 class Recognizer {
  public:

@@ -202,11 +202,6 @@ class GroundRemoval : public gf::Node {
       g.iterations = p.get<int>("iterations");
       g.min_support = p.get<double>("min_support");
       g.seed = std::uint64_t(ctx.invocation() + 1);
-      float max_d = 0;
-      for (int y = 0; y < d.disparity.rows; ++y)
-        for (int x = 0; x < d.disparity.cols; ++x)
-          if (st::valid_disparity(d.disparity.at<float>(y, x))) max_d = std::max(max_d, d.disparity.at<float>(y, x));
-      g.max_disparity = std::max(1, int(std::ceil(max_d)) + 1);
       const st::GroundLine line = st::fit_ground_line(d.disparity, g);
       if (line.found) {
         ctx.record("ground_p1", line.p1);
@@ -403,16 +398,20 @@ class SiftDatabaseMatch : public gf::Node {
       // Two or more objects in one region (touching at nearly one depth, which region growing
       // cannot separate): each region pixel goes to the object with the nearest inlier feature,
       // the features being where each object's texture was recognised.
-      std::vector<cv::Mat> nearest;  // per object: distance to its nearest inlier, px
+      cv::Mat owner;  // per pixel: the index into `found` of the object with the nearest inlier
       if (found.size() > 1 && !r.mask.empty() && split_) {
-        for (const auto& fo : found) {
+        cv::Mat nearest(r.mask.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
+        owner = cv::Mat::zeros(r.mask.size(), CV_8U);
+        for (std::size_t k = 0; k < found.size(); ++k) {
           cv::Mat seeds(r.mask.size(), CV_8U, cv::Scalar(255)), dist;
-          for (const auto& q : fo.second.inlier_pixels) {
+          for (const auto& q : found[k].second.inlier_pixels) {
             const cv::Point pt(int(std::lround(q.x)), int(std::lround(q.y)));
             if (pt.inside(cv::Rect(0, 0, seeds.cols, seeds.rows))) seeds.at<std::uint8_t>(pt) = 0;
           }
           cv::distanceTransform(seeds, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-          nearest.push_back(dist);
+          const cv::Mat closer = dist < nearest;  // ties stay with the better-recognised object
+          dist.copyTo(nearest, closer);
+          owner.setTo(cv::Scalar(double(k)), closer);
         }
       }
       for (std::size_t k = 0; k < found.size(); ++k) {
@@ -421,34 +420,16 @@ class SiftDatabaseMatch : public gf::Node {
         d.label = recognizers_[std::size_t(m)]->model().name;
         d.class_id = m;
         d.score = double(rec.hypothesis.inliers.size());
-        if (!nearest.empty()) {
-          cv::Mat own = r.mask.clone();  // a new Mat: d.mask still shares the received region's pixels
-          for (int y = 0; y < own.rows; ++y) {
-            auto* o = own.ptr<std::uint8_t>(y);
-            for (int x = 0; x < own.cols; ++x) {
-              if (!o[x]) continue;
-              const float mine = nearest[k].at<float>(y, x);
-              for (std::size_t j = 0; j < nearest.size(); ++j)
-                if (j != k && (nearest[j].at<float>(y, x) < mine || (nearest[j].at<float>(y, x) == mine && j < k))) {
-                  o[x] = 0;
-                  break;
-                }
-            }
-          }
+        if (!owner.empty()) {
+          const cv::Mat own = (owner == double(k)) & r.mask;  // a new Mat: d.mask shares the received pixels
           if (cv::countNonZero(own) == 0) continue;
           d.mask = own;
           d.box = cv::Rect2d(cv::boundingRect(own));
           ctx.log(gf::LogLevel::Debug, "one region holds " + std::to_string(found.size()) + " objects: split by their features");
         }
-        gf::ObjectPose o;
-        o.id = d.label;
-        o.pixel = rec.centre;
-        o.scale = rec.scale;
-        o.angle_deg = rec.angle_deg;
-        o.box = d.box;
-        o.inliers = int(rec.hypothesis.inliers.size());
-        o.confidence = rec.score;
-        objects.objects.push_back(o);
+        gf::ObjectPose o = graspflow::recognition::image_pose(rec, recognizers_[std::size_t(m)]->model());
+        o.box = d.box;  // the region's (after a split: its part)
+        objects.objects.push_back(std::move(o));
         out.items.push_back(std::move(d));
       }
     }

@@ -154,7 +154,18 @@ cv::Mat v_disparity(const cv::Mat& d, int max_disparity) {
 
 GroundLine fit_ground_line(const cv::Mat& d, const GroundLineParams& p) {
   GroundLine best;
-  const cv::Mat v = v_disparity(d, p.max_disparity);
+  int max_disparity = p.max_disparity;
+  if (max_disparity <= 0) {  // the largest disparity in the map
+    require_disparity(d, "disparity");
+    float top = 0;
+    for (int y = 0; y < d.rows; ++y) {
+      const float* row = d.ptr<float>(y);
+      for (int x = 0; x < d.cols; ++x)
+        if (valid_disparity(row[x])) top = std::max(top, row[x]);
+    }
+    max_disparity = std::max(1, int(std::ceil(top)) + 1);
+  }
+  const cv::Mat v = v_disparity(d, max_disparity);
   // Per row, prefix sums of the cells that count as evidence: a line's support is then two
   // lookups per row.
   cv::Mat prefix = cv::Mat::zeros(v.rows, v.cols + 1, CV_64F);
@@ -214,8 +225,6 @@ GroundLine fit_ground_line(const cv::Mat& d, const GroundLineParams& p) {
     return best;
   }
   // Least squares over the pixels near the line, twice (the second pass on the refined line).
-  long inliers = 0;
-  double rms = 0;
   for (int pass = 0; pass < 2; ++pass) {
     double syy = 0, sy = 0, sd = 0, syd = 0, n = 0;
     for (int y = 0; y < d.rows; ++y) {
@@ -229,7 +238,6 @@ GroundLine fit_ground_line(const cv::Mat& d, const GroundLineParams& p) {
     if (n < 2 || std::abs(det) < 1e-9) break;
     b1 = (n * syd - sy * sd) / det;
     b2 = (sd - b1 * sy) / n;
-    inliers = long(n);
   }
   double sq = 0;
   long m = 0;
@@ -239,12 +247,10 @@ GroundLine fit_ground_line(const cv::Mat& d, const GroundLineParams& p) {
     for (int x = 0; x < d.cols; ++x)
       if (valid_disparity(row[x]) && std::abs(row[x] - c) <= p.inlier_distance) sq += (row[x] - c) * (row[x] - c), ++m;
   }
-  rms = m ? std::sqrt(sq / double(m)) : 0;
   best.p1 = b1;
   best.p2 = b2;
   best.support = double(m) / double(valid);
-  best.rms = rms;
-  (void)inliers;
+  best.rms = m ? std::sqrt(sq / double(m)) : 0;
   if (best.support < p.min_support) {
     best.why = "the best line d = " + std::to_string(b1) + " y + " + std::to_string(b2) + " holds " +
                std::to_string(int(100 * best.support)) + "% of the valid pixels (min_support " +

@@ -76,7 +76,7 @@ class DisparityAverager {
 cv::Mat v_disparity(const cv::Mat& disparity, int max_disparity);
 
 struct GroundLineParams {
-  int max_disparity = 256;
+  int max_disparity = 0;      // columns of the v-disparity map; 0: the map's largest disparity
   int min_cell_count = 3;     // v-disparity cells with fewer pixels are not line evidence
   int iterations = 300;       // RANSAC draws over the cells
   double inlier_distance = 1.0;  // px of disparity for a cell to support a line
