@@ -82,15 +82,22 @@ World::World(const std::string& scene_file, const WorldOptions& options)
   // Segmentation masks need exact per-pixel ids: multisampling would blend them at edges.
   model_->vis.quality.offsamples = 0;
   data_ = mj_makeData(model_);
-  read_initial_joints();
-  find_actuated_dofs();
-  find_objects();
-  read_waypoints();
-  apply_placements();
-  randomise();
-  apply_waypoints(0);
-  mj_forward(model_, data_);
-  record_state();
+  try {
+    read_initial_joints();
+    find_actuated_dofs();
+    find_objects();
+    read_waypoints();
+    apply_placements();
+    randomise();
+    apply_waypoints(0);
+    mj_forward(model_, data_);
+    record_state();
+  } catch (...) {
+    // A constructor that throws runs no destructor: free the model here (a bad 'place' entry).
+    mj_deleteData(data_);
+    mj_deleteModel(model_);
+    throw;
+  }
 }
 
 World::~World() {
