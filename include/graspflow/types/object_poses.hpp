@@ -22,10 +22,13 @@ struct ObjectPose {
   cv::Rect2d box;
   int inliers = 0;
   // Per matched model feature (recognisers that vote, [ToF-handover] §II.D): the pixel where it puts the
-  // object centre and its depth relative to that centre in metres (NaN when the model has none).
+  // object centre, its depth relative to that centre in metres (NaN when the model has none), and
+  // the pixel where the feature itself was seen (negative when unknown): the depth measured there
+  // minus the relative depth is this feature's estimate of the centre's depth.
   struct Vote {
     cv::Point2d centre;
     double relative_depth = 0;
+    cv::Point2d feature{-1, -1};
   };
   std::vector<Vote> votes;
 };

@@ -50,6 +50,12 @@ class PixelToWorld : public gf::Node {
                          "relative depths refer to); half_depth moves the point half the object's depth (size z) "
                          "further along the optical axis, to the centre of an object seen from above; none: keep it")
         .one_of({"half_depth", "none"});
+    c.param<std::string>("depth_from", "votes",
+                         "votes: each recognised feature's depth at its own pixel minus its training depth relative "
+                         "to the centre, the median over the votes ([ToF-handover] §II.D), when at least min_votes "
+                         "carry both (else the centre window); centre: the window median at the centre pixel")
+        .one_of({"votes", "centre"});
+    c.param<std::int64_t>("min_votes", 3, "votes with a depth that depth_from: votes needs").range(1, 100000);
     c.param<std::vector<double>>("object_size", std::vector<double>{},
                                  "[W, H, D] m for objects that come without a size (HSV blobs); empty: none")
         .range(0, 10)
@@ -73,6 +79,8 @@ class PixelToWorld : public gf::Node {
     window_ = p.get<int>("window");
     min_valid_ = p.get<int>("min_valid");
     half_depth_ = p.get<std::string>("centre_offset") == "half_depth";
+    from_votes_ = p.get<std::string>("depth_from") == "votes";
+    min_votes_ = p.get<int>("min_votes");
     const auto size = p.get<std::vector<double>>("object_size");
     if (size.size() == 3) default_size_ = Eigen::Vector3d(size[0], size[1], size[2]);
     const auto cam = p.get<std::vector<double>>("camera");
@@ -116,7 +124,17 @@ class PixelToWorld : public gf::Node {
         ctx.record("pixel_to_world_rejected", 1);
         continue;
       }
-      const auto s = geo::window_median_depth(d.depth, o.pixel, window_);
+      std::optional<double> vote_depth;
+      if (from_votes_) {
+        std::vector<geo::FeatureDepth> features;
+        for (const auto& v : o.votes)
+          if (v.feature.x >= 0 && v.feature.y >= 0 && std::isfinite(v.relative_depth))
+            features.push_back({v.feature, v.relative_depth});
+        if (static_cast<int>(features.size()) >= min_votes_)
+          vote_depth = geo::centre_depth_from_features(d.depth, features, window_, min_votes_);
+      }
+      auto s = geo::window_median_depth(d.depth, o.pixel, window_);
+      if (vote_depth) s = geo::DepthSample{*vote_depth, min_valid_, min_valid_};
       if (!s || s->valid < min_valid_) {
         ++no_depth;
         warn(ctx, "object '" + o.id + "' at pixel (" + fmt(o.pixel.x, 1) + ", " + fmt(o.pixel.y, 1) + "): " +
@@ -124,10 +142,6 @@ class PixelToWorld : public gf::Node {
                       std::to_string(window_) + " window (need " + std::to_string(min_valid_) + "): no target");
         continue;
       }
-      // ObjectPose::Vote carries where each feature puts the centre and its relative depth, but not
-      // the feature's own pixel, so the d(feature) - relative depth of [ToF-handover] §II.D cannot
-      // be formed here yet; the depth at the centre pixel stands in
-      // (geo::centre_depth_from_features is the rule, for when the votes carry their pixels).
       const Eigen::Vector3d size = o.size.isZero() ? default_size_ : o.size;
       Eigen::Vector3d p_cam = K.unproject(o.pixel.x, o.pixel.y, s->depth);
       if (half_depth_) p_cam.z() += 0.5 * size.z();
@@ -139,6 +153,7 @@ class PixelToWorld : public gf::Node {
       m.pose = Eigen::Translation3d(centre) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
       out.objects.push_back(m);
       ctx.record("pixel_to_world_depth_m", s->depth);
+      ctx.record("pixel_to_world_from_votes", vote_depth ? 1.0 : 0.0);
       if (auto g = geo::top_grasp(o.id, centre, yaw, size, o.confidence, grasp_)) targets.targets.push_back(*g);
       else warn(ctx, "object '" + o.id + "' is wider than max_width " + fmt(grasp_.max_width, 3) + " m: no grasp target");
     }
@@ -160,7 +175,8 @@ class PixelToWorld : public gf::Node {
   }
   std::string target_frame_, camera_frame_;
   int window_ = 5, min_valid_ = 1;
-  bool half_depth_ = true;
+  bool half_depth_ = true, from_votes_ = true;
+  int min_votes_ = 3;
   Eigen::Vector3d default_size_ = Eigen::Vector3d::Zero();
   std::optional<gf::CameraModel> fallback_K_;
   geo::GraspParams grasp_;

@@ -36,14 +36,14 @@ std::optional<DepthSample> window_median_depth(const cv::Mat& depth, cv::Point2d
 }
 
 std::optional<double> centre_depth_from_features(const cv::Mat& depth, const std::vector<FeatureDepth>& features,
-                                                 int window) {
+                                                 int window, int min_features) {
   std::vector<double> centres;
   for (const auto& f : features) {
     if (!std::isfinite(f.relative_depth)) continue;
     const auto d = window_median_depth(depth, f.feature, window);
     if (d) centres.push_back(d->depth - f.relative_depth);
   }
-  if (centres.empty()) return std::nullopt;
+  if (centres.empty() || static_cast<int>(centres.size()) < min_features) return std::nullopt;
   const std::size_t m = centres.size() / 2;
   std::nth_element(centres.begin(), centres.begin() + static_cast<std::ptrdiff_t>(m), centres.end());
   double med = centres[m];

@@ -29,13 +29,13 @@ std::optional<DepthSample> window_median_depth(const cv::Mat& depth, cv::Point2d
 // proposes an object center ... adjusted by the depth information"): every feature with a relative
 // depth r (its depth minus the centre's, recorded in training) and a measured depth d at its own
 // pixel says the centre is at depth d - r; the median of these is robust to features whose pixel
-// sees something else. nullopt when no feature has both.
+// sees something else. nullopt when fewer than `min_features` features have both.
 struct FeatureDepth {
   cv::Point2d feature;        // where the feature was seen
   double relative_depth = 0;  // NaN: unknown
 };
 std::optional<double> centre_depth_from_features(const cv::Mat& depth, const std::vector<FeatureDepth>& features,
-                                                 int window);
+                                                 int window, int min_features = 1);
 
 // The pixel -> world of [UR5-Kinect] §2.4.1: Z [u v 1]^T = K [R|T] [X Y Z 1]^T solved for the point
 // with the measured Z, then carried into the target frame: target_T_camera * K^-1 (u, v, 1) Z.

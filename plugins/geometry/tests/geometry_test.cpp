@@ -87,6 +87,9 @@ TEST(CentreDepth, MedianOfFeatureDepthMinusRelativeDepth) {
   ASSERT_TRUE(c);
   EXPECT_NEAR(*c, 0.77, 1e-6);
   EXPECT_FALSE(geo::centre_depth_from_features(d, {{{8, 8}, NAN}}, 1));
+  // Four features carry both: enough for 4, not for 5.
+  EXPECT_TRUE(geo::centre_depth_from_features(d, f, 1, 4));
+  EXPECT_FALSE(geo::centre_depth_from_features(d, f, 1, 5));
 }
 
 TEST(TopGrasp, PointsDownClosesAcrossTheNarrowSideAndWrapsYaw) {
@@ -231,6 +234,32 @@ TEST(PixelToWorldNode, LocatesTheCubeCentreInBaseLink) {
   EXPECT_NEAR(g_targets[0].targets[0].width, 0.06, 1e-12);
   EXPECT_EQ(g_targets[0].frame_id, "base_link");
   EXPECT_EQ(r.result.report.metrics.at("located").mean, 1.0);
+}
+
+// [ToF-handover] §II.D: the votes' own pixels carry the depth. The centre pixel here sees the floor
+// through a hole; three features on the top face (relative depth 0) put the centre at 0.755 + half
+// the cube, one vote without a feature pixel and one without a depth are ignored.
+TEST(PixelToWorldNode, VotesReadTheDepthAtTheirFeaturesNotAtTheCentre) {
+  const Eigen::Vector2d px = *kinect().project(cell_T().inverse() * Eigen::Vector3d(0.4, 0.2, 0.245));
+  make_scene({px.x(), px.y()});
+  const cv::Point2d c(px.x(), px.y());
+  g_scene.depth.depth(cv::Rect(int(c.x) - 4, int(c.y) - 4, 9, 9)).setTo(0.805f);
+  auto& o = g_scene.objects.objects[0];
+  o.votes = {{c, 0.0, c + cv::Point2d(12, 0)}, {c, 0.0, c + cv::Point2d(-12, 6)}, {c, 0.0, c + cv::Point2d(0, -13)},
+             {c, 0.0, {-1, -1}}, {c, NAN, c + cv::Point2d(10, 10)}};
+  auto r = run_graph(kGraph);
+  ASSERT_TRUE(r.result.ok) << r.result.error;
+  ASSERT_EQ(g_located[0].objects.size(), 1u);
+  EXPECT_LT((g_located[0].objects[0].pose.translation() - Eigen::Vector3d(0.4, 0.2, 0.22)).norm(), 1e-6);
+  EXPECT_EQ(r.result.report.metrics.at("pixel_to_world_from_votes").mean, 1.0);
+  // The centre pixel alone reads the floor, 5 cm too deep.
+  r = run_graph(kGraph, {"locate.depth_from=centre"});
+  ASSERT_TRUE(r.result.ok) << r.result.error;
+  EXPECT_NEAR(g_located[0].objects[0].pose.translation().z(), 0.22 - 0.05, 1e-5);
+  // Fewer votes with a depth than min_votes: the centre window again.
+  r = run_graph(kGraph, {"locate.min_votes=4"});
+  ASSERT_TRUE(r.result.ok) << r.result.error;
+  EXPECT_EQ(r.result.report.metrics.at("pixel_to_world_from_votes").mean, 0.0);
 }
 
 TEST(PixelToWorldNode, NoDepthInTheWindowGivesNoTargetNotAnError) {

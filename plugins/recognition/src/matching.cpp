@@ -154,7 +154,7 @@ std::optional<Hypothesis> verify_bin(const std::vector<int>& bin, const std::vec
       a.push_back(model_pt(i));
       b.push_back(image_pt(i));
     }
-    Hypothesis h{view, *t, bin, similarity_error(*t, a, b), static_cast<int>(bin.size())};
+    Hypothesis h{view, *t, bin, similarity_error(*t, a, b), static_cast<int>(bin.size()), std::nullopt};
     return h;
   }
   auto found = remove_outliers(bin);
@@ -181,6 +181,46 @@ std::optional<Hypothesis> verify_bin(const std::vector<int>& bin, const std::vec
   }
   h.error = similarity_error(*t, a, b);
   return h;
+}
+
+std::optional<Hypothesis> refine_affine(const Hypothesis& h, const std::vector<Match>& matches, const ViewModel& model,
+                                        const std::vector<cv::KeyPoint>& keypoints, const VerifyParams& p) {
+  const ModelView& mv = model.views[static_cast<std::size_t>(h.view)];
+  const std::size_t min_inliers = static_cast<std::size_t>(std::max(4, p.min_inliers));
+  auto model_pt = [&](int i) { return cv::Point2d(mv.features[static_cast<std::size_t>(matches[static_cast<std::size_t>(i)].model)].pt); };
+  auto image_pt = [&](int i) { return cv::Point2d(keypoints[static_cast<std::size_t>(matches[static_cast<std::size_t>(i)].image)].pt); };
+  auto fit = [&](const std::vector<int>& set, double* error) {
+    std::vector<cv::Point2d> a, b;
+    for (int i : set) {
+      a.push_back(model_pt(i));
+      b.push_back(image_pt(i));
+    }
+    auto t = fit_affine(a, b);
+    if (t && error) *error = affine_error(*t, a, b);
+    return t;
+  };
+  std::vector<int> set = h.inliers;
+  std::optional<Affine> t;
+  for (int iter = 0; iter < 20; ++iter) {
+    if (set.size() < min_inliers || !(t = fit(set, nullptr))) return std::nullopt;
+    const double scale = std::sqrt(std::abs(t->a * t->d - t->b * t->c));
+    if (!(scale > 1e-9)) return std::nullopt;
+    const double tol = p.outlier_fraction * mv.max_dimension() * scale;
+    std::vector<int> next;
+    for (std::size_t i = 0; i < matches.size(); ++i)
+      if (matches[i].view == h.view && cv::norm(t->apply(model_pt(static_cast<int>(i))) - image_pt(static_cast<int>(i))) < tol)
+        next.push_back(static_cast<int>(i));
+    if (next == set) break;
+    set = std::move(next);
+  }
+  Hypothesis r = h;
+  double error = 0;
+  if (set.size() < min_inliers || !(t = fit(set, &error))) return std::nullopt;
+  r.affine = *t;
+  r.transform = t->nearest_similarity();
+  r.inliers = std::move(set);
+  r.error = error;
+  return r;
 }
 
 }  // namespace graspflow::recognition

@@ -74,10 +74,11 @@ struct VerifyParams {
 
 struct Hypothesis {
   int view = 0;
-  Similarity transform;  // view coordinates -> image pixels
+  Similarity transform;  // view coordinates -> image pixels (the affine's nearest similarity when refined)
   std::vector<int> inliers;  // indices into the matches
-  double error = 0;      // e over the inliers ([ToF-handover] §II.B)
+  double error = 0;      // e over the inliers ([ToF-handover] §II.B; of the affine fit when refined)
   int votes = 0;         // size of the Hough bin it came from
+  std::optional<Affine> affine;  // set by refine_affine
 };
 
 // Least-squares similarity of a bin's matches by the normal equations, optionally with iterative
@@ -85,5 +86,12 @@ struct Hypothesis {
 std::optional<Hypothesis> verify_bin(const std::vector<int>& bin, const std::vector<Match>& matches,
                                      const ViewModel& model, const std::vector<cv::KeyPoint>& keypoints,
                                      const VerifyParams& params);
+
+// Lowe 2004 §7.4: the verified similarity refined to an affine fit of its inliers, with the same
+// outlier tolerance (outlier_fraction x the view's maximum dimension x the scale), the view's other
+// matches that agree added top-down, re-fitted until the set is stable. nullopt when fewer than
+// max(4, min_inliers) remain (the caller keeps the similarity).
+std::optional<Hypothesis> refine_affine(const Hypothesis& h, const std::vector<Match>& matches, const ViewModel& model,
+                                        const std::vector<cv::KeyPoint>& keypoints, const VerifyParams& params);
 
 }  // namespace graspflow::recognition

@@ -47,6 +47,11 @@ class ViewClusterRecognizer : public gf::Node {
         .range(0.01, 10);
     c.param<double>("outlier_fraction", 0.125, "residual beyond this x model dimension x scale is an outlier")
         .range(0.001, 10);
+    c.param<std::string>("refine", "affine",
+                         "affine: each verified similarity refined to an affine fit of its inliers before the centre "
+                         "and box are reported (Lowe 2004 §7.4; follows a surface turned out of the image plane); "
+                         "similarity: the similarity's ([ToF-handover] §II.B)")
+        .one_of({"affine", "similarity"});
     c.param<std::int64_t>("flann_checks", 64, "kd-tree leaves visited per query (more: slower, more exact)")
         .range(1, 100000);
     c.default_on_error(gf::OnError::Stop);
@@ -66,6 +71,7 @@ class ViewClusterRecognizer : public gf::Node {
     rp.verify.outlier_fraction = p.get<double>("outlier_fraction");
     rp.max_error_fraction = p.get<double>("max_error_fraction");
     rp.max_objects = p.get<int>("max_objects");
+    rp.refine_affine = p.get<std::string>("refine") == "affine";
     rp.hough.orientation_bin_deg = p.get<double>("orientation_bin_deg");
     rp.hough.scale_bin_factor = p.get<double>("scale_bin_factor");
     rp.hough.location_bin_fraction = p.get<double>("location_bin_fraction");

@@ -34,6 +34,8 @@ std::vector<Recognition> Recognizer::recognize(const Features& f) {
       ++tried;
       auto h = verify_bin(fresh, matches, model_, f.keypoints, params_.verify);
       if (!h) continue;
+      if (params_.refine_affine)
+        if (auto refined = refine_affine(*h, matches, model_, f.keypoints, params_.verify)) h = std::move(refined);
       std::vector<int> free_inliers;
       for (int i : h->inliers)
         if (!used[static_cast<std::size_t>(matches[static_cast<std::size_t>(i)].image)]) free_inliers.push_back(i);
@@ -64,11 +66,13 @@ Recognition Recognizer::describe(const Hypothesis& h, const std::vector<Match>& 
   // [ToF-handover] §II.D: "each matched feature proposes an object center": the image location
   // minus the feature's offset from the centre, rotated and scaled into the image.
   const Similarity lin{h.transform.m, h.transform.n, 0, 0};
+  auto offset_in_image = [&](cv::Point2d off) { return h.affine ? h.affine->apply_linear(off) : lin.apply(off); };
+  auto to_image = [&](cv::Point2d p) { return h.affine ? h.affine->apply(p) : h.transform.apply(p); };
   std::vector<double> xs, ys;
   for (int i : h.inliers) {
     const Match& m = matches[static_cast<std::size_t>(i)];
     const ModelFeature& mf = view.features[static_cast<std::size_t>(m.model)];
-    const cv::Point2d c = cv::Point2d(f.keypoints[static_cast<std::size_t>(m.image)].pt) - lin.apply(mf.offset);
+    const cv::Point2d c = cv::Point2d(f.keypoints[static_cast<std::size_t>(m.image)].pt) - offset_in_image(mf.offset);
     r.proposed_centres.push_back(c);
     r.relative_depths.push_back(mf.depth);
     r.inlier_pixels.emplace_back(f.keypoints[static_cast<std::size_t>(m.image)].pt);
@@ -80,9 +84,9 @@ Recognition Recognizer::describe(const Hypothesis& h, const std::vector<Match>& 
     return v[v.size() / 2];
   };
   r.centre = {median(xs), median(ys)};
-  // The object's outline in the view, carried into the image by the similarity.
+  // The object's outline in the view, carried into the image by the fit (affine when refined).
   std::vector<cv::Point2f> outline;
-  for (const auto& p : view.outline) outline.push_back(cv::Point2f(h.transform.apply(p)));
+  for (const auto& p : view.outline) outline.push_back(cv::Point2f(to_image(p)));
   r.box = cv::minAreaRect(outline);
   r.bounds = r.box.boundingRect2f() & cv::Rect2f(cv::boundingRect(outline));  // cv::boundingRect rounds outwards
   r.score = static_cast<double>(h.inliers.size()) / std::max(1, per_view[static_cast<std::size_t>(h.view)]);
@@ -101,8 +105,9 @@ ObjectPose image_pose(const Recognition& r, const ViewModel& model) {
   o.box = r.bounds;
   o.inliers = static_cast<int>(r.hypothesis.inliers.size());
   for (std::size_t i = 0; i < r.proposed_centres.size(); ++i)
-    o.votes.push_back({r.proposed_centres[i], i < r.relative_depths.size() ? r.relative_depths[i]
-                                                                             : std::numeric_limits<double>::quiet_NaN()});
+    o.votes.push_back({r.proposed_centres[i],
+                       i < r.relative_depths.size() ? r.relative_depths[i] : std::numeric_limits<double>::quiet_NaN(),
+                       i < r.inlier_pixels.size() ? r.inlier_pixels[i] : cv::Point2d(-1, -1)});
   return o;
 }
 

@@ -21,6 +21,10 @@ struct RecognizerParams {
   double max_error_fraction = 0.05;
   int max_objects = 1;  // instances reported per frame
   int max_bins = 50;    // Hough bins verified per frame, largest first
+  // Lowe 2004 §7.4: refine each verified similarity to an affine fit of its inliers before the
+  // centre and the box are reported (a surface turned out of the image plane is foreshortened,
+  // which a similarity cannot follow); false: report the similarity's.
+  bool refine_affine = true;
 };
 
 struct Recognition {

@@ -48,4 +48,41 @@ double similarity_error(const Similarity& t, const std::vector<cv::Point2d>& mod
   return std::sqrt(2.0 * sq / (r - 4.0));
 }
 
+std::optional<Affine> fit_affine(const std::vector<cv::Point2d>& model, const std::vector<cv::Point2d>& image) {
+  CV_Assert(model.size() == image.size());
+  if (model.size() < 3) return std::nullopt;
+  // Both halves share A^T A = sum [x y 1]^T [x y 1].
+  cv::Matx33d ata = cv::Matx33d::zeros();
+  cv::Vec3d atu(0, 0, 0), atv(0, 0, 0);
+  for (std::size_t i = 0; i < model.size(); ++i) {
+    const cv::Vec3d r(model[i].x, model[i].y, 1);
+    for (int j = 0; j < 3; ++j) {
+      for (int k = 0; k < 3; ++k) ata(j, k) += r[j] * r[k];
+      atu[j] += r[j] * image[i].x;
+      atv[j] += r[j] * image[i].y;
+    }
+  }
+  cv::Mat eig;
+  cv::eigen(cv::Mat(ata), eig);
+  if (!(eig.at<double>(2) > 1e-12 * eig.at<double>(0))) return std::nullopt;
+  cv::Vec3d x, y;
+  if (!cv::solve(ata, atu, x, cv::DECOMP_CHOLESKY) || !cv::solve(ata, atv, y, cv::DECOMP_CHOLESKY)) return std::nullopt;
+  Affine t{x[0], x[1], y[0], y[1], x[2], y[2]};
+  for (double v : {t.a, t.b, t.c, t.d, t.tx, t.ty})
+    if (!std::isfinite(v)) return std::nullopt;
+  return t;
+}
+
+double affine_error(const Affine& t, const std::vector<cv::Point2d>& model, const std::vector<cv::Point2d>& image) {
+  CV_Assert(model.size() == image.size());
+  const double r = 2.0 * static_cast<double>(model.size());
+  if (r <= 6) return std::numeric_limits<double>::infinity();
+  double sq = 0;
+  for (std::size_t i = 0; i < model.size(); ++i) {
+    const cv::Point2d e = t.apply(model[i]) - image[i];
+    sq += e.x * e.x + e.y * e.y;
+  }
+  return std::sqrt(2.0 * sq / (r - 6.0));
+}
+
 }  // namespace graspflow::recognition

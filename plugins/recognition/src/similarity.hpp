@@ -1,4 +1,5 @@
-// The 2D similarity transform of [ToF-handover] §II.B and its least-squares fit.
+// The 2D similarity transform of [ToF-handover] §II.B and its least-squares fit; the affine
+// transform that refines a verified similarity (Lowe 2004 §7.4).
 //
 //   [u]   [m  -n] [x]   [tx]
 //   [v] = [n   m] [y] + [ty],   m = s cos(theta), n = s sin(theta)
@@ -34,5 +35,26 @@ std::optional<Similarity> fit_similarity(const std::vector<cv::Point2d>& model, 
 // e = sqrt(2 ||A x - b||^2 / (r - 4)), r = 2 * pairs; needs at least 3 pairs (r - 4 > 0).
 double similarity_error(const Similarity& t, const std::vector<cv::Point2d>& model,
                         const std::vector<cv::Point2d>& image);
+
+// The 6-parameter affine map of Lowe 2004 §7.4: [u v]^T = [a b; c d] [x y]^T + [tx ty]^T. It
+// follows a planar surface turned out of the image plane (a foreshortening a similarity cannot
+// express), so a detection refined by it reports its centre and outline where they are.
+struct Affine {
+  double a = 1, b = 0, c = 0, d = 1, tx = 0, ty = 0;
+
+  cv::Point2d apply(cv::Point2d p) const { return {a * p.x + b * p.y + tx, c * p.x + d * p.y + ty}; }
+  cv::Point2d apply_linear(cv::Point2d p) const { return {a * p.x + b * p.y, c * p.x + d * p.y}; }
+  // The similarity nearest to it (the rotation-and-scale part): m = (a + d) / 2, n = (c - b) / 2.
+  Similarity nearest_similarity() const { return {0.5 * (a + d), 0.5 * (c - b), tx, ty}; }
+};
+
+// Least squares over the pairs: the x and y rows decouple into two 3-unknown problems
+// [x y 1] (a b tx) = u and [x y 1] (c d ty) = v. nullopt for fewer than 3 pairs or collinear model
+// points (A^T A singular).
+std::optional<Affine> fit_affine(const std::vector<cv::Point2d>& model, const std::vector<cv::Point2d>& image);
+
+// e = sqrt(2 ||A x - b||^2 / (r - 6)), r = 2 * pairs, as for the similarity with its 6 unknowns;
+// needs at least 4 pairs.
+double affine_error(const Affine& t, const std::vector<cv::Point2d>& model, const std::vector<cv::Point2d>& image);
 
 }  // namespace graspflow::recognition

@@ -207,9 +207,10 @@ TEST(RecognitionPhotos, FindsGraffitiRegionsUnderTheDatasetsHomography) {
     const double err = cv::norm(f.centre - mapped[0]), limit = similarity_limit(H, r);
     std::printf("| %d, %d, %d, %d | (%.1f, %.1f) | (%.1f, %.1f) | %.1f | %.1f | %d |\n", r.x, r.y, r.width, r.height,
                 mapped[0].x, mapped[0].y, f.centre.x, f.centre.y, err, limit, f.inliers);
-    // graf3 sees the wall obliquely, which a similarity cannot follow across a region: the error
-    // may reach the similarity's limit, plus 2 px for the keypoints' own localisation.
-    EXPECT_LT(err, limit + 2.0) << "region " << i;
+    // graf3 sees the wall obliquely, which a similarity cannot follow across a region (its limit
+    // is 25-40 px here); the affine refinement (Lowe 2004 §7.4) does: within 2% of the image
+    // diagonal, the handover issue's bar for 40-60 degrees out of plane.
+    EXPECT_LT(err, 0.02 * std::hypot(double(graf1.cols), double(graf1.rows))) << "region " << i;
   }
 }
 

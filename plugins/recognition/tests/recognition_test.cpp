@@ -142,5 +142,85 @@ TEST(Recognition, ReportsScaleAngleAndBoxOfAKnownPlacement) {
   EXPECT_LE(r[0].score, 1.0);
 }
 
+// A textured plane (12 cm, 0.5 m from a 640x480 camera, f = 500 px) turned `yaw_deg` in depth
+// about its vertical axis through its centre, shifted in the image: the homography of that pose
+// renders it, and the plane centre's projection is the truth.
+struct TurnedPlane {
+  cv::Mat grey, mask;
+  cv::Point2d centre;
+};
+TurnedPlane turned_plane(double yaw_deg, cv::Point2d shift, std::uint64_t noise_seed) {
+  static const cv::Mat tex = testdata::procedural_texture(256, 256, 77);
+  const double f = 500, D = 0.5, side = 0.12, y = yaw_deg * CV_PI / 180;
+  // Texture pixel (a, b) -> plane (X, Y) = ((a / 256 - 0.5) side, (b / 256 - 0.5) side) -> camera
+  // R_y(yaw) (X, Y, 0) + (0, 0, D) -> pixel K p.
+  const cv::Matx33d K(f, 0, 320 + shift.x, 0, f, 240 + shift.y, 0, 0, 1);
+  const cv::Matx33d P(std::cos(y) * side / 256, 0, -0.5 * side * std::cos(y),  // columns: a, b, 1
+                      0, side / 256, -0.5 * side,                               //
+                      -std::sin(y) * side / 256, 0, D + 0.5 * side * std::sin(y));
+  const cv::Matx33d H = K * P;
+  TurnedPlane t;
+  cv::Mat bgr(480, 640, CV_8UC3, cv::Scalar::all(255));
+  cv::warpPerspective(tex, bgr, cv::Mat(H), bgr.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+  cv::warpPerspective(cv::Mat(256, 256, CV_8U, cv::Scalar(255)), t.mask, cv::Mat(H), bgr.size(), cv::INTER_NEAREST);
+  testdata::add_noise(bgr, 3.0, noise_seed);
+  cv::cvtColor(bgr, t.grey, cv::COLOR_BGR2GRAY);
+  const cv::Vec3d c = H * cv::Vec3d(128, 128, 1);
+  t.centre = {c[0] / c[2], c[1] / c[2]};
+  return t;
+}
+
+// Lowe 2004 §7.4's affine refinement: a plane seen 40-60 degrees turned in depth is foreshortened
+// by cos(yaw) across, which a similarity averages over; the affine fit follows it, so the reported
+// centre stays within 2% of the image diagonal (16 px) of the truth. Trained face-on, SIFT still
+// matches up to 55 degrees (Lowe 2004 §4: repeatability falls off past 50 degrees); 60 degrees
+// needs a second training view, at 30 degrees, as the view clustering of [ToF-handover] §II.B
+// would make from an object spun in front of the camera (it starts a new view every ~20 degrees).
+TEST(Recognition, AffineRefinementKeepsTheCentreOfAPlaneTurnedInDepth) {
+  auto model_of = [](const std::vector<double>& yaws) {
+    ViewClusterer vc({}, {}, "plane", Eigen::Vector3d(0.12, 0.12, 0.005));
+    for (double yaw : yaws) {
+      const TurnedPlane v = turned_plane(yaw, {0, 0}, 1);
+      TrainingImage t;
+      t.grey = v.grey;
+      t.mask = v.mask;
+      t.name = std::to_string(int(yaw));
+      vc.add(t);
+    }
+    return vc.model();
+  };
+  const double limit = 0.02 * std::hypot(640.0, 480.0);
+  features::SiftExtractor sift;
+  double sum_affine = 0, sum_similarity = 0;
+  for (const auto& [views, yaws] : std::vector<std::pair<std::vector<double>, std::vector<double>>>{
+           {{0}, {40, 45, 50, 55, -40, -50}}, {{0, 30}, {40, 50, 60, -60}}}) {
+    const ViewModel model = model_of(views);
+    RecognizerParams similarity;
+    similarity.refine_affine = false;
+    Recognizer with_affine(model, {}), with_similarity(model, similarity);
+    std::printf("\nmodel trained at %s deg (%zu view(s))\n| yaw deg | shift px | affine: error px | inliers | similarity: error px | inliers |\n|---|---|---|---|---|---|\n",
+                views.size() == 1 ? "0" : "0 and 30", model.views.size());
+    int n = 0;
+    for (double yaw : yaws) {
+      const cv::Point2d shift(yaw > 0 ? 60 : -50, yaw > 50 ? -30 : 20);
+      const TurnedPlane view = turned_plane(yaw, shift, static_cast<std::uint64_t>(100 + n++));
+      const Features feats = sift.detect(view.grey);
+      const auto a = with_affine.recognize(feats);
+      const auto s = with_similarity.recognize(feats);
+      ASSERT_EQ(a.size(), 1u) << "not found at yaw " << yaw;
+      const double ea = cv::norm(a[0].centre - view.centre);
+      const double es = s.empty() ? NAN : cv::norm(s[0].centre - view.centre);
+      std::printf("| %.0f | (%.0f, %.0f) | %.1f | %zu | %.1f | %zu |\n", yaw, shift.x, shift.y, ea, a[0].hypothesis.inliers.size(),
+                  es, s.empty() ? 0 : s[0].hypothesis.inliers.size());
+      EXPECT_LT(ea, limit) << "yaw " << yaw;
+      EXPECT_TRUE(a[0].hypothesis.affine.has_value());
+      sum_affine += ea;
+      sum_similarity += s.empty() ? 2 * limit : es;
+    }
+  }
+  // And it is the refinement that does it: the similarity alone is worse over the set.
+  EXPECT_LT(sum_affine, sum_similarity);
+}
+
 }  // namespace
 }  // namespace graspflow::recognition

@@ -182,7 +182,8 @@ Bytes encode(const ObjectPoses& v) {
       w.str(o.id), w.iso(o.pose), w.vec3(o.size), w.f64(o.confidence), w.u8(o.metric ? 1 : 0);
       w.f64(o.pixel.x), w.f64(o.pixel.y), w.f64(o.scale), w.f64(o.angle_deg), w.rect(o.box), w.i32(o.inliers);
       w.count(o.votes.size());
-      for (const auto& vote : o.votes) w.f64(vote.centre.x), w.f64(vote.centre.y), w.f64(vote.relative_depth);
+      for (const auto& vote : o.votes)
+        w.f64(vote.centre.x), w.f64(vote.centre.y), w.f64(vote.relative_depth), w.f64(vote.feature.x), w.f64(vote.feature.y);
     }
   });
 }
@@ -195,8 +196,10 @@ ObjectPoses decode<ObjectPoses>(const Bytes& b) {
     for (auto& o : v.objects) {
       o.id = r.str(), o.pose = r.iso(), o.size = r.vec3(), o.confidence = r.f64(), o.metric = r.u8() != 0;
       o.pixel.x = r.f64(), o.pixel.y = r.f64(), o.scale = r.f64(), o.angle_deg = r.f64(), o.box = r.rect(), o.inliers = r.i32();
-      o.votes.resize(r.count(24));
-      for (auto& vote : o.votes) vote.centre.x = r.f64(), vote.centre.y = r.f64(), vote.relative_depth = r.f64();
+      o.votes.resize(r.count(40));
+      for (auto& vote : o.votes)
+        vote.centre.x = r.f64(), vote.centre.y = r.f64(), vote.relative_depth = r.f64(), vote.feature.x = r.f64(),
+        vote.feature.y = r.f64();
     }
     return v;
   });

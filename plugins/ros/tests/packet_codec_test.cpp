@@ -30,7 +30,7 @@ TEST(PacketCodec, ObjectPosesRoundTrip) {
   o.pixel = {320.5, 240.25};
   o.box = {300, 220, 41, 40};
   o.inliers = 17;
-  o.votes = {{{321, 241}, 0.01}, {{319, 239}, std::nan("")}};
+  o.votes = {{{321, 241}, 0.01, {300, 250}}, {{319, 239}, std::nan("")}};
   v.objects = {o, ObjectPose{}};
   const auto back = decode<ObjectPoses>(encode(v));
   ASSERT_EQ(back.objects.size(), 2u);
@@ -46,6 +46,8 @@ TEST(PacketCodec, ObjectPosesRoundTrip) {
   ASSERT_EQ(b.votes.size(), 2u);
   EXPECT_EQ(b.votes[0].centre, cv::Point2d(321, 241));
   EXPECT_TRUE(std::isnan(b.votes[1].relative_depth));
+  EXPECT_EQ(b.votes[0].feature, cv::Point2d(300, 250));
+  EXPECT_EQ(b.votes[1].feature, cv::Point2d(-1, -1));
   EXPECT_FALSE(back.objects[1].metric);
 }
 
