@@ -26,6 +26,10 @@ Contract SimWorldResource::describe() {
   c.param<double>("light_jitter", 0.0, "randomisation: lights' diffuse intensity scaled by 1 +- this").range(0, 1);
   c.param<double>("texture_jitter", 0.0, "randomisation: objects' material colours and texture scale multiplied by 1 +- this")
       .range(0, 1);
+  c.param<double>("path_jitter", 0.0,
+                  "randomisation: +- metres (per axis) by which each scripted mocap path (the handover's hand) and "
+                  "the objects welded to it are moved")
+      .range(0, 1);
   c.param<std::vector<std::string>>("place", std::vector<std::string>{},
                                     "objects put at known places before the randomisation: 'ID X Y [YAW_DEG]' each, world "
                                     "metres (the height as in the scene)");
@@ -40,6 +44,7 @@ std::shared_ptr<World> SimWorldResource::create(ResourceContext& ctx) {
   options.yaw_jitter_deg = p.get<double>("yaw_jitter");
   options.light_jitter = p.get<double>("light_jitter");
   options.texture_jitter = p.get<double>("texture_jitter");
+  options.path_jitter_m = p.get<double>("path_jitter");
   for (const std::string& entry : p.get<std::vector<std::string>>("place")) {
     std::istringstream in(entry);
     WorldOptions::Placement pl;

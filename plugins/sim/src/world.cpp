@@ -67,7 +67,8 @@ void install_error_handler() {
 std::string WorldOptions::str() const {
   std::ostringstream s;
   s << "seed " << seed << ", pose_jitter " << pose_jitter_m << " m, yaw_jitter " << yaw_jitter_deg
-    << " deg, light_jitter " << light_jitter << ", texture_jitter " << texture_jitter;
+    << " deg, light_jitter " << light_jitter << ", texture_jitter " << texture_jitter << ", path_jitter " << path_jitter_m
+    << " m";
   return s.str();
 }
 
@@ -255,8 +256,32 @@ void World::apply_placements() {
   }
 }
 
+void World::jitter_paths() {
+  if (options_.path_jitter_m <= 0) return;
+  // Its own stream: adding path jitter leaves the other draws of a seed unchanged.
+  std::mt19937_64 rng(options_.seed ^ 0x9E3779B97F4A7C15ull);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (auto& w : waypoints_) {
+    const Eigen::Vector3d d(options_.path_jitter_m * unit(rng), options_.path_jitter_m * unit(rng),
+                            options_.path_jitter_m * unit(rng));
+    for (auto& p : w.p) p += d;
+    // Free objects welded to the moved body move with it, so the weld holds them where it did.
+    for (int e = 0; e < model_->neq; ++e) {
+      if (model_->eq_type[e] != mjEQ_WELD) continue;
+      const int b1 = model_->eq_obj1id[e], b2 = model_->eq_obj2id[e];
+      const int other = model_->body_mocapid[b2] == w.mocap ? b1 : model_->body_mocapid[b1] == w.mocap ? b2 : -1;
+      if (other < 0) continue;
+      const int j = model_->body_jntadr[other];
+      if (j < 0 || model_->jnt_type[j] != mjJNT_FREE) continue;
+      mjtNum* q = data_->qpos + model_->jnt_qposadr[j];
+      for (int k = 0; k < 3; ++k) q[k] += d[k];
+    }
+  }
+}
+
 void World::randomise() {
   if (!options_.randomised()) return;
+  jitter_paths();
   std::mt19937_64 rng(options_.seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (const auto& obj : objects_) {

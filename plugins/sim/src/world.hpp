@@ -34,6 +34,9 @@ struct WorldOptions {
   // Relative: each object's appearance — its materials' colour (per channel) and texture repeat
   // (the pattern's scale), or its geom colour without a material — scaled by U(1-j, 1+j).
   double texture_jitter = 0;
+  // Uniform +-jitter (m, per axis) of one offset per scripted mocap path ("waypoints:BODY"): the
+  // whole path moves by it, and so do the free objects welded to that body (the handed-over box).
+  double path_jitter_m = 0;
   // Objects put at a given place before the randomisation (an error analysis at known positions):
   // world x, y in metres, the height as in the scene; yaw in degrees about z (NaN: as in the scene).
   struct Placement {
@@ -46,10 +49,11 @@ struct WorldOptions {
   std::vector<Placement> place;
   bool operator==(const WorldOptions& o) const {
     return seed == o.seed && pose_jitter_m == o.pose_jitter_m && yaw_jitter_deg == o.yaw_jitter_deg &&
-           light_jitter == o.light_jitter && texture_jitter == o.texture_jitter && place == o.place;
+           light_jitter == o.light_jitter && texture_jitter == o.texture_jitter && path_jitter_m == o.path_jitter_m &&
+           place == o.place;
   }
   bool randomised() const {
-    return pose_jitter_m > 0 || yaw_jitter_deg > 0 || light_jitter > 0 || texture_jitter > 0;
+    return pose_jitter_m > 0 || yaw_jitter_deg > 0 || light_jitter > 0 || texture_jitter > 0 || path_jitter_m > 0;
   }
   std::string str() const;
 };
@@ -143,6 +147,7 @@ class World {
   };
   void apply_placements();  // throws SimError for an unknown or fixed object
   void randomise();
+  void jitter_paths();  // path_jitter_m, from its own random stream
   void read_initial_joints();
   void find_actuated_dofs();
   void find_objects();

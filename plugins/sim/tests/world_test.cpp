@@ -56,6 +56,30 @@ TEST(SimWorld, PastTimestampsSeeTheirOwnStateAndTheHandFollowsItsWaypoints) {
   EXPECT_DOUBLE_EQ(d->time, 2.0);
 }
 
+// The handover's hand path moves as a whole by one seeded offset, and the box welded to it with it:
+// at 5 s the box is where the plain world has it plus the offset, still held (no jump, no drop).
+TEST(SimWorld, PathJitterMovesTheHandAndTheBoxItHoldsTogether) {
+  auto box_at = [](std::uint64_t seed, double jitter, std::int64_t t) {
+    gs::WorldOptions o;
+    o.seed = seed;
+    o.path_jitter_m = jitter;
+    gs::World world(scene("handover.xml"), o);
+    auto d = world.make_data();
+    world.state_at(t, d.get());
+    return std::make_pair(Eigen::Vector3d(world.body_pose(d.get(), world.body_id("obj_box")).translation()),
+                          Eigen::Vector3d(world.body_pose(d.get(), world.body_id("hand")).translation()));
+  };
+  const auto plain0 = box_at(0, 0, 0), plain5 = box_at(0, 0, 5'000'000'000);
+  const auto moved0 = box_at(7, 0.05, 0), moved5 = box_at(7, 0.05, 5'000'000'000);
+  const Eigen::Vector3d d = moved0.second - plain0.second;  // the hand's offset
+  EXPECT_GT(d.norm(), 0.005);
+  EXPECT_LE(d.cwiseAbs().maxCoeff(), 0.05 + 1e-9);
+  EXPECT_LT((moved0.first - plain0.first - d).norm(), 1e-6);  // the box starts moved with it
+  EXPECT_LT((moved5.second - plain5.second - d).norm(), 1e-9);
+  EXPECT_LT((moved5.first - plain5.first - d).norm(), 0.002);  // and is carried the same way
+  EXPECT_GT((box_at(8, 0.05, 0).second - moved0.second).norm(), 1e-3);  // another seed, another offset
+}
+
 TEST(SimWorld, RandomisationIsSeeded) {
   auto pose_of = [](std::uint64_t seed) {
     gs::WorldOptions o;
