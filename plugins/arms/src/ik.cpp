@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "kdl_ik.hpp"
 #include "rt100_ik.hpp"
 
 namespace graspflow::arms {
@@ -247,6 +248,10 @@ std::shared_ptr<const IkSolver> make_ik_solver(const RobotModel& model) {
     return std::make_shared<Rt100IkSolver>(model);
   } catch (const std::invalid_argument&) {
   }
+  // The WAM's 1-DoF self-motion: KDL's LMA and a walk along the null space to the solution
+  // nearest the current pose ([ToF-handover] §II.D step 4; kdl_ik.hpp). Only the WAM: the other
+  // chains keep the solver their tests and timings were measured with.
+  if (model.name == "wam") return std::make_shared<KdlIkSolver>(model);
   return std::make_shared<DlsIkSolver>(model);
 }
 

@@ -85,7 +85,8 @@ class DlsIkSolver : public IkSolver {
 };
 
 // The solver for a model: closed form for the UR family (UrIkSolver) and the RT100
-// (Rt100IkSolver, rt100_ik.hpp), numeric otherwise.
+// (Rt100IkSolver, rt100_ik.hpp), KDL's LMA with the nearest member of the self-motion family for
+// the WAM (name "wam": KdlIkSolver, kdl_ik.hpp), damped least squares (DlsIkSolver) otherwise.
 std::shared_ptr<const IkSolver> make_ik_solver(const RobotModel& model);
 
 }  // namespace graspflow::arms

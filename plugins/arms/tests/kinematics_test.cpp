@@ -291,12 +291,16 @@ TEST(IdealArm, SendsOnlyWhatTheGuardAccepts) {
   EXPECT_DOUBLE_EQ(hand.status().width, 0.04);
 }
 
-// The arms without the UR closed form (the WAM's numeric solver, the RT100's own closed form,
-// rt100_test.cpp): every solution returned reproduces the pose; the UR family gets the UR one.
+// The arms without the UR closed form (the WAM's KDL solver, wam_ik_test.cpp; the RT100's own
+// closed form, rt100_test.cpp), and DlsIkSolver, which the WAM used before and other chains
+// keep, on the WAM: every solution returned reproduces the pose; the UR family gets the UR one.
 TEST(DlsIk, SolvesTheWamAndTheRt100ToTheirPoses) {
   std::mt19937 rng(7);
-  for (const RobotModel& m : {barrett_wam(), umi_rt100()}) {
-    const auto ik = make_ik_solver(m);
+  const std::pair<RobotModel, std::shared_ptr<const IkSolver>> solvers[] = {
+      {barrett_wam(), make_ik_solver(barrett_wam())},
+      {umi_rt100(), make_ik_solver(umi_rt100())},
+      {barrett_wam(), std::make_shared<DlsIkSolver>(barrett_wam())}};
+  for (const auto& [m, ik] : solvers) {
     EXPECT_EQ(dynamic_cast<const UrIkSolver*>(ik.get()), nullptr);
     int solved = 0;
     for (int k = 0; k < 20; ++k) {

@@ -39,7 +39,8 @@ double wrap_diff(double a, double b) { return std::remainder(a - b, 2 * kPi); }
 TEST(Rt100Ik, MakeIkSolverPicksTheClosedForm) {
   const auto ik = make_ik_solver(umi_rt100());
   EXPECT_NE(dynamic_cast<const Rt100IkSolver*>(ik.get()), nullptr);
-  EXPECT_NE(dynamic_cast<const DlsIkSolver*>(make_ik_solver(barrett_wam()).get()), nullptr);
+  // The WAM's solver is KdlIkSolver (wam_ik_test); DlsIkSolver remains for other chains.
+  EXPECT_EQ(dynamic_cast<const Rt100IkSolver*>(make_ik_solver(barrett_wam()).get()), nullptr);
 }
 
 TEST(Rt100Ik, EverySolutionReproducesRandomPosesAndOneIsTheOriginal) {
