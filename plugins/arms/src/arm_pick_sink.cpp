@@ -29,7 +29,7 @@ class ArmPickSink : public gf::Node {
     c.output<gf::ArmState>("state", "the arm after each target (joints, TCP, gripper, holding)");
     c.required_resource<arms::ArmBackend>("arm", "the arm (ideal_arm, sim_arm, ur_arm, rt100_arm)");
     c.required_resource<arms::GripperBackend>("gripper", "its gripper (ideal_gripper, sim_gripper, robotiq_2f85, rt100_gripper)");
-    c.required_resource<arms::PickStrategy>("strategy", "what to do with a target (top_pick)");
+    c.required_resource<arms::PickStrategy>("strategy", "what to do with a target (top_pick, servo_pick)");
     c.param<std::string>("base_frame", "base_link", "frame the targets must be in (empty frame_id: assumed)");
     c.param<double>("max_age", 2.0, "s: targets older than this are ignored (0: never)").at_least(0);
     c.param<std::string>("clock", "auto",
@@ -78,7 +78,7 @@ class ArmPickSink : public gf::Node {
       reject(ctx, "targets are in frame '" + targets.frame_id + "', this arm takes '" + base + "'; nothing was sent");
     } else {
       const gf::GraspTarget& t = targets.targets.front();
-      const arms::PickResult r = strategy_->on_target(*cell_, {t.pose, t.approach, t.width, t.object_id});
+      const arms::PickResult r = strategy_->on_target(*cell_, {t.pose, t.approach, t.width, t.object_id, ts});
       stream_now_ += static_cast<gf::Timestamp>(r.motion_time * 1e9);
       using S = arms::PickResult::Status;
       if (r.status == S::Rejected) {
@@ -87,6 +87,7 @@ class ArmPickSink : public gf::Node {
         ctx.log(gf::LogLevel::Warn, "target '" + t.object_id + "': " + r.message);
       } else {
         if (r.motion_time > 0) ctx.record("arm_motion_s", r.motion_time);
+        if (r.status == S::Running) ctx.log(gf::LogLevel::Debug, "target '" + t.object_id + "': " + r.message);
         if (r.status == S::Done) {
           ++grasps_;
           ctx.record("grasp_attempts", 1);
@@ -140,4 +141,5 @@ GRASPFLOW_PLUGIN("arms", "0.2.0", GRASPFLOW_NODE(ArmPickSink, "arm_pick_sink"),
                  GRASPFLOW_RESOURCE(arms::Robotiq2f85Resource, "robotiq_2f85"),
                  GRASPFLOW_RESOURCE(arms::Rt100ArmResource, "rt100_arm"),
                  GRASPFLOW_RESOURCE(arms::Rt100GripperResource, "rt100_gripper"),
-                 GRASPFLOW_RESOURCE(arms::TopPickResource, "top_pick"))
+                 GRASPFLOW_RESOURCE(arms::TopPickResource, "top_pick"),
+                 GRASPFLOW_RESOURCE(arms::ServoPickResource, "servo_pick"))

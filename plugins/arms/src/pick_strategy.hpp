@@ -8,7 +8,9 @@
 // graph ends the pick with the arm stopped.
 #pragma once
 
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,9 @@ struct PickTarget {
   Eigen::Vector3d approach = -Eigen::Vector3d::UnitZ();    // direction of the final approach
   double width = 0;                                        // object width across the fingers, m
   std::string object_id;
+  // Acquisition time of the frame the target came from, in the arm's clock (ArmBackend::now_ns);
+  // nullopt when unknown. Closed-loop strategies compare it with the end of their last motion.
+  std::optional<std::int64_t> stamp_ns;
 };
 
 struct PickResult {

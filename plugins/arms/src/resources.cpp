@@ -16,6 +16,7 @@
 #include "arm_params.hpp"
 #include "robotiq.hpp"
 #include "rt100_backend.hpp"
+#include "servo_pick.hpp"
 #include "top_pick.hpp"
 #include "ur_backend.hpp"
 
@@ -261,6 +262,69 @@ std::shared_ptr<PickStrategy> TopPickResource::create(ResourceContext& ctx) {
   cfg.joint_to_pregrasp = p.get<std::string>("approach_path") == "joint";
   cfg.motion_timeout = p.get<double>("motion_timeout");
   return std::make_shared<TopPick>(cfg);
+}
+
+Contract ServoPickResource::describe() {
+  Contract c("Closed-loop approach ([ToF-handover] §II.D): from a start pose, each loop moves a fixed fraction of the "
+             "joint-space way to the IK solution nearest the current joints for the pose `above` the newest target, "
+             "palm down; when the hand is there and the object stayed put for stable_loops loops, closes and lifts");
+  c.provides<PickStrategy>();
+  c.param<std::vector<double>>("start", std::vector<double>{},
+                               "joints (rad) of the start pose ([ToF-handover]: pointing up); empty: where the arm is");
+  c.param<double>("above", 0.05, "m: the hover (and grasp) pose above the target along -approach ([ToF-handover]: 5 cm)")
+      .range(0, 0.5);
+  c.param<double>("approach_height", 0.1,
+                  "m: first steer to this height over the hover pose, then down to it (the fingers come from above); 0: "
+                  "straight to the hover pose")
+      .range(0, 1);
+  c.param<double>("fraction", 0.3, "of the joint-space way moved per loop").range(0.01, 1);
+  c.param<std::int64_t>("stable_loops", 5, "T: loops the object must stay within stable_tolerance before the grasp")
+      .range(0, 1000);
+  c.param<double>("stable_tolerance", 0.01, "m: the object stays within this of where the stability count began")
+      .range(1e-4, 1);
+  c.param<double>("arrive_tolerance", 0.015, "m: the TCP this close to the hover pose is above the object").range(1e-4, 1);
+  c.param<double>("max_gap", 0.5, "s between loops after which the stability count restarts (object lost)").range(0.001, 60);
+  c.param<double>("lift", 0.15, "m lifted straight up after closing").range(0, 1);
+  c.param<std::string>("closing_axis", "y", "tool axis the fingers close along: y (parallel grippers), x (BarrettHand)")
+      .one_of({"x", "y"});
+  c.param<std::string>("closing", "target",
+                       "closing direction: target (the target pose's y axis) or fixed (closing_yaw_deg about base z)")
+      .one_of({"target", "fixed"});
+  c.param<double>("closing_yaw_deg", 0.0, "with closing: fixed, the direction the fingers close along").range(-180, 180);
+  c.param<double>("open_width", 0.17, "m opened at the start").range(0, 1);
+  c.param<double>("grasp_width", 0.0, "m commanded to close (the fingers stop on the object)").range(0, 1);
+  c.param<double>("gripper_speed", 0.3, "m/s").range(0.001, 1);
+  c.param<double>("gripper_force", 40.0, "N").range(1, 500);
+  c.param<double>("speed", 0.5, "fraction of the arm's joint velocity limits").range(0.01, 1);
+  c.param<double>("acceleration", 0.5, "fraction of the arm's joint acceleration limits").range(0.01, 1);
+  c.param<double>("period", 0.002, "s between trajectory samples").range(0.001, 0.1);
+  c.param<double>("motion_timeout", 30.0, "s per motion beyond its planned duration").range(1, 600);
+  return c;
+}
+
+std::shared_ptr<PickStrategy> ServoPickResource::create(ResourceContext& ctx) {
+  const Params& p = ctx.params();
+  ServoPickConfig cfg;
+  cfg.start = joints(p.get<std::vector<double>>("start"));
+  cfg.above = p.get<double>("above");
+  cfg.approach_height = p.get<double>("approach_height");
+  cfg.fraction = p.get<double>("fraction");
+  cfg.stable_loops = p.get<int>("stable_loops");
+  cfg.stable_tolerance = p.get<double>("stable_tolerance");
+  cfg.arrive_tolerance = p.get<double>("arrive_tolerance");
+  cfg.max_gap = p.get<double>("max_gap");
+  cfg.lift = p.get<double>("lift");
+  cfg.closing_axis = p.get<std::string>("closing_axis")[0];
+  if (p.get<std::string>("closing") == "fixed") cfg.closing_yaw = p.get<double>("closing_yaw_deg") * M_PI / 180;
+  cfg.open_width = p.get<double>("open_width");
+  cfg.grasp_width = p.get<double>("grasp_width");
+  cfg.gripper_speed = p.get<double>("gripper_speed");
+  cfg.gripper_force = p.get<double>("gripper_force");
+  cfg.speed_scale = p.get<double>("speed");
+  cfg.acceleration_scale = p.get<double>("acceleration");
+  cfg.period = p.get<double>("period");
+  cfg.motion_timeout = p.get<double>("motion_timeout");
+  return std::make_shared<ServoPick>(cfg);
 }
 
 }  // namespace graspflow::arms

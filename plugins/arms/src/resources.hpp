@@ -41,5 +41,9 @@ struct TopPickResource {
   static Contract describe();
   static std::shared_ptr<PickStrategy> create(ResourceContext& ctx);
 };
+struct ServoPickResource {
+  static Contract describe();
+  static std::shared_ptr<PickStrategy> create(ResourceContext& ctx);
+};
 
 }  // namespace graspflow::arms

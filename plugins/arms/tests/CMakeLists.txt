@@ -19,6 +19,9 @@ graspflow_add_test(arms_fakes_test SOURCES fakes_test.cpp fakes/fake_robotiq_tes
 graspflow_add_test(arms_rt100_test SOURCES rt100_test.cpp LIBS graspflow_arms_lib graspflow_arms_fake_rt100 LABELS arms)
 
 graspflow_add_test(arms_kinematics_test SOURCES kinematics_test.cpp LIBS graspflow_arms_lib LABELS arms)
+# The WAM's KDL IK: chain FK, 10,000 random poses at >= 99.5 %, the joint-space-nearest member of
+# the self-motion family, the handover cell's palm-down poses.
+graspflow_add_test(arms_wam_ik_test SOURCES wam_ik_test.cpp LIBS graspflow_arms_lib LABELS arms)
 # Random targets and arm states through top_pick: nothing outside the limits is sent.
 graspflow_add_test(arms_property_test SOURCES property_test.cpp LIBS graspflow_arms_lib LABELS arms)
 graspflow_add_test(arms_protocol_test SOURCES protocol_test.cpp primary_test.cpp LIBS graspflow_arms_lib graspflow_arms_fakes LABELS arms)
@@ -32,7 +35,7 @@ target_compile_definitions(arms_watchdog_test PRIVATE GRASPFLOW_UR_MOTION_CLIENT
 add_dependencies(arms_watchdog_test ur_motion_client)
 # The pick strategies on the ideal arm, and arm_pick_sink with its resources (ideal, and the real
 # UR + Robotiq backends against the fakes).
-graspflow_add_test(arms_sink_test SOURCES strategy_test.cpp sink_test.cpp LIBS graspflow_arms_lib graspflow_arms_fakes LABELS arms)
+graspflow_add_test(arms_sink_test SOURCES strategy_test.cpp servo_pick_test.cpp sink_test.cpp LIBS graspflow_arms_lib graspflow_arms_fakes LABELS arms)
 add_dependencies(arms_sink_test graspflow_arms)
 
 # graphs/ur5_kinect_scripted_pick.yaml through the CLI (sim sensor -> truth_to_grasp -> the sink).
