@@ -98,6 +98,34 @@ foreach(msg Detection Detections Packet)
 endforeach()
 add_custom_target(graspflow_ros_msgs DEPENDS ${_gf_msg_headers})
 
+# ---------------------------------------------------------------- wam_msgs / wam_srvs (gencpp)
+# The types of Barrett's ROS 1 driver (barrett-ros-pkg's wam_node) under their real package
+# names, field for field as published there, so that their MD5 sums are the real node's
+# (README.md: "The WAM over ROS"). Only the ones the wam_arm and barrett_hand resources use.
+set(_gf_barrett_dir ${CMAKE_CURRENT_SOURCE_DIR}/barrett)
+set(GRASPFLOW_WAM_MSGS RTJointPos)
+set(GRASPFLOW_WAM_SRVS JointMove Hold BHandFingerPos BHandSpreadPos)
+set(_gf_wam_headers "")
+foreach(msg ${GRASPFLOW_WAM_MSGS})
+  set(out ${_gf_gen_dir}/wam_msgs/${msg}.h)
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${GRASPFLOW_GENMSG_PYTHON} ${GRASPFLOW_GENCPP_SCRIPT} ${_gf_barrett_dir}/wam_msgs/msg/${msg}.msg -p wam_msgs
+            -o ${_gf_gen_dir}/wam_msgs -e ${GRASPFLOW_GENCPP_TEMPLATE_DIR} -Iwam_msgs:${_gf_barrett_dir}/wam_msgs/msg
+    DEPENDS ${_gf_barrett_dir}/wam_msgs/msg/${msg}.msg
+    COMMENT "gencpp wam_msgs/${msg}" VERBATIM)
+  list(APPEND _gf_wam_headers ${out})
+endforeach()
+foreach(srv ${GRASPFLOW_WAM_SRVS})
+  set(out ${_gf_gen_dir}/wam_srvs/${srv}.h)
+  add_custom_command(OUTPUT ${out} ${_gf_gen_dir}/wam_srvs/${srv}Request.h ${_gf_gen_dir}/wam_srvs/${srv}Response.h
+    COMMAND ${GRASPFLOW_GENMSG_PYTHON} ${GRASPFLOW_GENCPP_SCRIPT} ${_gf_barrett_dir}/wam_srvs/srv/${srv}.srv -p wam_srvs
+            -o ${_gf_gen_dir}/wam_srvs -e ${GRASPFLOW_GENCPP_TEMPLATE_DIR}
+    DEPENDS ${_gf_barrett_dir}/wam_srvs/srv/${srv}.srv
+    COMMENT "gencpp wam_srvs/${srv}" VERBATIM)
+  list(APPEND _gf_wam_headers ${out})
+endforeach()
+add_custom_target(graspflow_wam_msgs DEPENDS ${_gf_wam_headers})
+
 # ROS headers are third-party: no warnings from them.
 add_library(graspflow_ros_deps INTERFACE)
 target_include_directories(graspflow_ros_deps SYSTEM INTERFACE ${GRASPFLOW_IMAGE_TRANSPORT_INCLUDE_DIR}
@@ -135,13 +163,32 @@ target_include_directories(graspflow_rosbag_deps SYSTEM INTERFACE ${GRASPFLOW_PL
                            ${GRASPFLOW_AMENT_INDEX_INCLUDE_DIR})
 target_link_libraries(graspflow_rosbag_deps INTERFACE ${GRASPFLOW_ROSBAG_STORAGE_LIBRARY} ${GRASPFLOW_CONSOLE_BRIDGE_LIBRARY})
 
+# ---------------------------------------------------------------- the WAM and the BarrettHand
+# Resources wam_arm and barrett_hand (src/wam_arm.hpp, src/barrett_hand.hpp): Barrett's wam_node
+# behind the arms plugin's ArmBackend / GripperBackend (graspflow_arms_lib, added before this
+# folder). Static, PIC and hidden like the other pieces, so that tests link it directly.
+set(_gf_wam_libs "")
+if(TARGET graspflow_arms_lib)
+  add_library(graspflow_ros_wam STATIC src/wam_link.cpp src/wam_arm.cpp src/barrett_hand.cpp)
+  target_include_directories(graspflow_ros_wam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(graspflow_ros_wam PUBLIC graspflow_sdk graspflow_arms_lib graspflow_ros_connection)
+  set_target_properties(graspflow_ros_wam PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden)
+  add_dependencies(graspflow_ros_wam graspflow_wam_msgs)
+  graspflow_warnings(graspflow_ros_wam)
+  set(_gf_wam_libs graspflow_ros_wam)
+  set(_gf_wam_defs GRASPFLOW_ROS_WAM=1)
+endif()
+
 # ---------------------------------------------------------------- the plugin
 # Topics as sources and sinks, tf; the bridges of graphs across processes (bridge.hpp) and the
 # recorders and players of `run --record` / `replay` (bag.hpp).
 graspflow_add_plugin(ros SOURCES src/plugin.cpp src/sources.cpp src/camera_sources.cpp src/sinks.cpp src/tf_resource.cpp
                      src/bridge_nodes.cpp src/bag_nodes.cpp
                      LIBS graspflow_ros_convert graspflow_ros_connection graspflow_ros_packet graspflow_rosbag_deps
-                     ${GRASPFLOW_IMAGE_TRANSPORT_LIBRARY})
+                     ${GRASPFLOW_IMAGE_TRANSPORT_LIBRARY} ${_gf_wam_libs})
+if(_gf_wam_defs)
+  target_compile_definitions(graspflow_ros PRIVATE ${_gf_wam_defs})
+endif()
 # Never unloaded: roscpp's threads (spinner, tf listener, connection manager) may outlive a graph
 # by a moment, and unloading libroscpp under them would crash the process.
 target_link_options(graspflow_ros PRIVATE -Wl,-z,nodelete)

@@ -36,3 +36,58 @@ if(GRASPFLOW_ROSTOPIC AND GRASPFLOW_ROSBAG AND GRASPFLOW_ROSMASTER)
 else()
   message(STATUS "ros plugin: node tests off (need python3-rostopic, python3-rosbag, python3-rosmaster)")
 endif()
+
+# wam_arm and barrett_hand against a fake wam_node (fake_wam/fake_wam_node.py, rospy) on a private
+# master. The fake's Python message classes are generated with genpy from the same .msg/.srv
+# files (plugins/ros/barrett) plus std_srvs/Empty, which Debian ships for C++ only.
+find_file(GRASPFLOW_GENPY_MSG_SCRIPT genmsg_py.py HINTS ${GRASPFLOW_GENCPP_PREFIX}/lib/genpy /usr/lib/genpy)
+find_file(GRASPFLOW_GENPY_SRV_SCRIPT gensrv_py.py HINTS ${GRASPFLOW_GENCPP_PREFIX}/lib/genpy /usr/lib/genpy)
+if(NOT GRASPFLOW_ROSPY_PYTHON)
+  foreach(candidate ${GRASPFLOW_GENMSG_PYTHON} /usr/bin/python3)
+    if(NOT GRASPFLOW_ROSPY_PYTHON)
+      execute_process(COMMAND ${candidate} -c "import rospy, genpy, sensor_msgs.msg" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+      if(rc EQUAL 0)
+        set(GRASPFLOW_ROSPY_PYTHON ${candidate} CACHE FILEPATH "Python interpreter with rospy and genpy (the fake wam_node)")
+      endif()
+    endif()
+  endforeach()
+endif()
+if(TARGET graspflow_ros_wam AND GRASPFLOW_ROSMASTER AND GRASPFLOW_ROSPY_PYTHON AND GRASPFLOW_GENPY_MSG_SCRIPT
+   AND GRASPFLOW_GENPY_SRV_SCRIPT)
+  set(_py ${CMAKE_CURRENT_BINARY_DIR}/fake_wam_types)
+  set(_barrett ${CMAKE_CURRENT_SOURCE_DIR}/../barrett)
+  set(_std_srvs ${CMAKE_CURRENT_SOURCE_DIR}/fake_wam/std_srvs/srv)
+  set(_gen "")
+  set(_inputs ${_std_srvs}/Empty.srv)
+  foreach(msg ${GRASPFLOW_WAM_MSGS})
+    list(APPEND _gen COMMAND ${GRASPFLOW_ROSPY_PYTHON} ${GRASPFLOW_GENPY_MSG_SCRIPT} -p wam_msgs -Iwam_msgs:${_barrett}/wam_msgs/msg
+         -o ${_py}/wam_msgs/msg ${_barrett}/wam_msgs/msg/${msg}.msg)
+    list(APPEND _inputs ${_barrett}/wam_msgs/msg/${msg}.msg)
+  endforeach()
+  foreach(srv ${GRASPFLOW_WAM_SRVS})
+    list(APPEND _gen COMMAND ${GRASPFLOW_ROSPY_PYTHON} ${GRASPFLOW_GENPY_SRV_SCRIPT} -p wam_srvs -o ${_py}/wam_srvs/srv
+         ${_barrett}/wam_srvs/srv/${srv}.srv)
+    list(APPEND _inputs ${_barrett}/wam_srvs/srv/${srv}.srv)
+  endforeach()
+  add_custom_command(OUTPUT ${_py}/generated.stamp
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${_py}/wam_msgs ${_py}/wam_srvs ${_py}/std_srvs
+    ${_gen}
+    COMMAND ${GRASPFLOW_ROSPY_PYTHON} ${GRASPFLOW_GENPY_SRV_SCRIPT} -p std_srvs -o ${_py}/std_srvs/srv ${_std_srvs}/Empty.srv
+    COMMAND ${GRASPFLOW_ROSPY_PYTHON} ${GRASPFLOW_GENPY_MSG_SCRIPT} --initpy -p wam_msgs -o ${_py}/wam_msgs/msg
+    COMMAND ${GRASPFLOW_ROSPY_PYTHON} ${GRASPFLOW_GENPY_SRV_SCRIPT} --initpy -p wam_srvs -o ${_py}/wam_srvs/srv
+    COMMAND ${GRASPFLOW_ROSPY_PYTHON} ${GRASPFLOW_GENPY_SRV_SCRIPT} --initpy -p std_srvs -o ${_py}/std_srvs/srv
+    COMMAND ${CMAKE_COMMAND} -E touch ${_py}/wam_msgs/__init__.py ${_py}/wam_srvs/__init__.py ${_py}/std_srvs/__init__.py
+            ${_py}/generated.stamp
+    DEPENDS ${_inputs} COMMENT "genpy wam_msgs, wam_srvs, std_srvs/Empty for the fake wam_node" VERBATIM)
+  add_custom_target(ros_wam_fake_types DEPENDS ${_py}/generated.stamp)
+
+  set(_support ${PROJECT_SOURCE_DIR}/tests/support)
+  graspflow_add_test(ros_wam_test SOURCES wam_test.cpp ${_support}/ros_master.cpp ${_support}/ros_peer.cpp
+                     LIBS graspflow_ros_wam nlohmann_json::nlohmann_json LABELS ros)
+  target_compile_definitions(ros_wam_test PRIVATE GRASPFLOW_WAM_PYTHON="${GRASPFLOW_ROSPY_PYTHON}"
+                             GRASPFLOW_WAM_FAKE="${CMAKE_CURRENT_SOURCE_DIR}/fake_wam/fake_wam_node.py"
+                             GRASPFLOW_WAM_FAKE_TYPES="${_py}")
+  add_dependencies(ros_wam_test ros_wam_fake_types)
+else()
+  message(STATUS "ros plugin: wam tests off (need the arms plugin, rosmaster, rospy and genpy)")
+endif()

@@ -1,0 +1,2 @@
+float32[] joints
+float32[] rate_limits
