@@ -4,8 +4,8 @@
 #   binpick_ur10e: the automatic hand-eye capture (30 poses over the board), then intrinsics from
 #                  its pictures and the hand-eye solved with them -> binpick_camera.yaml,
 #                  binpick_hand_eye.yaml
-#   handover:      the board waved in front of the rig, 30 pairs -> ToF <-> lab camera,
-#                  handover_tof_lab.yaml
+#   handover:      the board waved in front of the rig, 30 pairs of the lab image and the ToF's
+#                  virtual infrared image -> lab_T_tof-origin, handover_tof_lab.yaml
 #   ur5_kinect:    the board waved under the Kinect, 30 views -> ur5_kinect_camera.yaml
 #   stereo_rt100:  the board waved in front of the Triclops, 30 pairs -> stereo_rt100_triclops.yaml
 # About 3 minutes on 2 cores. Pictures go to a temporary folder (kept with -k).
@@ -31,9 +31,30 @@ out=graphs/calibration
   --intrinsics "$out/binpick_camera.yaml" --setup eye-in-hand --board 8x5 --square 0.010 \
   --parent tool0 --child camera_optical --out "$out/binpick_hand_eye.yaml"
 
+# handover ([ToF-handover] §II.A): the ToF pictures are the virtual camera's infrared images (the
+# cloud reprojected to a camera at its origin, plugins/tof), whose intrinsics are exact by
+# construction (f 260 px, the image centre, no distortion: tof_virtual_camera's parameters in the
+# graph), so they are kept; the lab camera's are calibrated from its own views, as the paper does.
 "$bin/graspflow" run graphs/calibration/handover_tof_lab_sim.yaml -q --set capture.pictures="$work/handover"
+cat > "$work/handover_virtual_camera.yaml" <<'EOF_VIRTUAL'
+%YAML:1.0
+---
+camera_name: tof_virtual
+image_width: 176
+image_height: 144
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 260., 0., 87.5, 0., 260., 71.5, 0., 0., 1. ]
+distortion_coefficients: !!opencv-matrix
+   rows: 1
+   cols: 5
+   dt: d
+   data: [ 0., 0., 0., 0., 0. ]
+EOF_VIRTUAL
 "$bin/graspflow-calibrate" stereo --left "$work"/handover/lab_*.png --right "$work"/handover/tof_*.png \
-  --board 8x5 --square 0.040 --out "$out/handover_tof_lab.yaml"
+  --right-intrinsics "$work/handover_virtual_camera.yaml" --board 8x5 --square 0.040 --out "$out/handover_tof_lab.yaml"
 
 "$bin/graspflow" run graphs/calibration/ur5_kinect_intrinsics_sim.yaml -q --set capture.pictures="$work/kinect"
 "$bin/graspflow-calibrate" intrinsics "$work"/kinect/kinect_*.png --board 8x5 --square 0.025 \

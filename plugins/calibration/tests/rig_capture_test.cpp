@@ -30,16 +30,27 @@ TEST(RigCaptureSim, TofToLabCameraExtrinsicsFromTheKeptPairsAreWithinTheBar) {
   fs::remove_all(dir);
   const std::string pics = (dir / "pictures").string();
   const ShellRun run = sh(std::string(GRASPFLOW_CLI) + " run '" + GRASPFLOW_SOURCE_DIR +
-                          "/graphs/calibration/handover_tof_lab_sim.yaml' -q --set capture.count=14 --set tof.supersample=1 --set capture.pictures='" + pics + "'");
+                          "/graphs/calibration/handover_tof_lab_sim.yaml' -q --set capture.count=14 --set capture.pictures='" + pics + "'");
   ASSERT_EQ(run.status, 0) << run.output;
   ASSERT_TRUE(fs::exists(fs::path(pics) / "tof_13.png"));
+  // The ToF pictures are tof_virtual_camera's infrared images ([ToF-handover] §II.A: a camera at
+  // the cloud's origin), mono8 for the board detector.
   const cv::Mat tof = cv::imread((fs::path(pics) / "tof_00.png").string(), cv::IMREAD_UNCHANGED);
-  EXPECT_EQ(tof.depth(), CV_16U) << "the amplitude is kept as the ToF gave it";
+  EXPECT_EQ(tof.type(), CV_8UC1);
   EXPECT_EQ(tof.size(), cv::Size(176, 144));
 
+  // The virtual camera's intrinsics are exact by construction (f 260, the image centre, no
+  // distortion): kept, as tools/calibrate_sim_cells.sh does.
+  const std::string intrinsics = (dir / "virtual.yaml").string();
+  {
+    cv::FileStorage v(intrinsics, cv::FileStorage::WRITE);
+    v << "image_width" << 176 << "image_height" << 144;
+    v << "camera_matrix" << (cv::Mat_<double>(3, 3) << 260, 0, 87.5, 0, 260, 71.5, 0, 0, 1);
+    v << "distortion_coefficients" << cv::Mat::zeros(1, 5, CV_64F);
+  }
   const std::string out = (dir / "tof_lab.yaml").string();
   const ShellRun st = sh(std::string(GRASPFLOW_CALIBRATE) + " stereo --left '" + pics + "'/lab_*.png --right '" + pics +
-                         "'/tof_*.png --board 8x5 --square 0.040 --out '" + out + "'");
+                         "'/tof_*.png --right-intrinsics '" + intrinsics + "' --board 8x5 --square 0.040 --out '" + out + "'");
   ASSERT_EQ(st.status, 0) << st.output;
   cv::FileStorage fs(out, cv::FileStorage::READ);
   cv::Mat R, T;
@@ -48,9 +59,10 @@ TEST(RigCaptureSim, TofToLabCameraExtrinsicsFromTheKeptPairsAreWithinTheBar) {
   ASSERT_EQ(T.total(), 3u);
   const cv::Vec3d t(T.reshape(1, 3));
   const double angle = std::acos(std::clamp((cv::trace(R)[0] - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
-  // x_tof = R x_lab + T: the ToF's optical centre is 0.06 m along the lab camera's +x.
-  const cv::Vec3d truth(-0.06, 0, 0);
-  std::printf("ToF <-> lab camera from 14 simulated pairs: T [%.4f %.4f %.4f] m (true [-0.06 0 0]), %.3f mm off, rotation %.3f deg "
+  // x_tof = R x_lab + T: the ToF's cloud origin is 0.06 m along the lab camera's +x and 0.02 m in
+  // front of the ToF's lens.
+  const cv::Vec3d truth(-0.06, 0, -0.02);
+  std::printf("ToF <-> lab camera from 14 simulated pairs: T [%.4f %.4f %.4f] m (true [-0.06 0 -0.02]), %.3f mm off, rotation %.3f deg "
               "(true 0)\n",
               t[0], t[1], t[2], cv::norm(t - truth) * 1000, angle);
   EXPECT_LT(cv::norm(t - truth), 0.002);

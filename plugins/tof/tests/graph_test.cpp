@@ -1,0 +1,57 @@
+// graphs/handover_tof_wam.yaml end to end in the simulated cell: the SR4000 + lab camera through
+// the ToF filtering and registration, the SIFT recogniser and the votes' depths to the simulated
+// WAM, which must take the box from the user's hand; and a recogniser that finds nothing, where
+// the arm must not leave its start pose. The hand holds the box still from the start
+// (path_start: 20 s, the end of its loop), so a run takes a few seconds of simulated time.
+#include <gtest/gtest.h>
+
+#include "graspflow/runtime.hpp"
+
+namespace gf = graspflow;
+
+namespace {
+
+gf::RunResult run_cell(const std::vector<std::string>& sets, std::int64_t frames) {
+  gf::PluginRegistry reg;
+  std::vector<std::string> errors;
+  reg.load_directories({GRASPFLOW_PLUGIN_DIR}, errors);
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  gf::LoadOptions lo;
+  lo.overrides = sets;
+  lo.overrides.push_back("path_start=20");
+  const auto g = gf::load_graph_file(std::string(GRASPFLOW_SOURCE_DIR) + "/graphs/handover_tof_wam.yaml", reg, lo);
+  if (!g.ok()) {
+    ADD_FAILURE() << g.diagnostics.front().str();
+    return {};
+  }
+  gf::RunOptions ro;
+  ro.frames = frames;
+  ro.on_log = [](const std::string&, gf::LogLevel, const std::string&) {};
+  return gf::run_graph(*g.model, ro);
+}
+
+double metric(const gf::RunResult& r, const std::string& name, double fallback = -1) {
+  const auto it = r.report.metrics.find(name);
+  return it == r.report.metrics.end() || it->second.count == 0 ? fallback : it->second.mean;
+}
+
+}  // namespace
+
+TEST(HandoverGraph, TheWamTakesTheBoxTheToFAndTheLabCameraLocated) {
+  const gf::RunResult r = run_cell({}, 150);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(metric(r, "grasp_attempts"), 1);
+  EXPECT_EQ(r.report.metrics.at("grasp_success").max, 1) << "the box was not taken";
+  // Located by the votes' depths, within a few millimetres before the grasp.
+  EXPECT_EQ(metric(r, "pixel_to_world_from_votes"), 1);
+  EXPECT_LT(metric(r, "position_error_still_mm", 1e9), 6.0);
+}
+
+TEST(HandoverGraph, NoRecognitionMovesNothingBeyondTheStartPose) {
+  // A recogniser that needs more inliers than the box has: no target ever, so the arm never moves.
+  const gf::RunResult r = run_cell({"find.min_inliers=100000"}, 40);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(metric(r, "grasp_attempts"), -1);
+  EXPECT_EQ(metric(r, "arm_motion_s"), -1);
+  EXPECT_EQ(r.report.metrics.at("grasp_success").max, 0);
+}
