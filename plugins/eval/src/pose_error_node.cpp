@@ -39,6 +39,12 @@ class PoseError : public Node {
         .range(0, 100);
     c.param<double>("lift_height", 0.05, "m above the first sighting that counts as lifted, for the log at stop")
         .range(0, 10);
+    c.param<double>("split_speed", 0.0,
+                    "m/s: > 0 also records position_error_still_mm / position_error_moving_mm by whether the object's "
+                    "true speed since the previous frame is below / above this (an object carried by a hand); 0: off")
+        .range(0, 100);
+    c.param<bool>("until_lifted", false, "stop evaluating once the object is lifted (lift_height above its first sighting): "
+                                         "the frames after a grasp measure the arm, not the perception");
     return c;
   }
 
@@ -47,13 +53,16 @@ class PoseError : public Node {
     prefix_ = ctx.params().get<std::string>("prefix");
     lift_height_ = ctx.params().get<double>("lift_height");
     rest_tolerance_ = ctx.params().get<double>("rest_tolerance");
+    split_speed_ = ctx.params().get<double>("split_speed");
+    until_lifted_ = ctx.params().get<bool>("until_lifted");
   }
 
   void process(NodeContext& ctx) override {
     const auto& poses = ctx.in<ObjectPoses>("objects");
     const auto& gt = ctx.in<GroundTruth>("ground_truth");
     track_lift(gt);
-    if (!at_rest(gt)) return;
+    const std::map<std::string, double> speed = speeds(gt, ctx.timestamp());
+    if (!at_rest(gt) || (until_lifted_ && lifted())) return;
     bool detected = false;
     if (!poses.objects.empty()) {
       if (poses.frame_id.empty()) throw std::invalid_argument("input 'objects' has no frame_id");
@@ -67,6 +76,8 @@ class PoseError : public Node {
         ctx.record(prefix_ + "position_error_x_mm", d.x());
         ctx.record(prefix_ + "position_error_y_mm", d.y());
         ctx.record(prefix_ + "position_error_z_mm", d.z());
+        if (split_speed_ > 0 && speed.count(e.id))
+          ctx.record(prefix_ + (speed.at(e.id) > split_speed_ ? "position_error_moving_mm" : "position_error_still_mm"), d.norm());
         errors_mm_.push_back(d.norm());
         ++found_;
         if (found_ == 1) {
@@ -116,6 +127,23 @@ class PoseError : public Node {
       else it->second.max = std::max(it->second.max, p.z());
     }
   }
+  // Each object's true speed since the previous frame (m/s); none on its first frame.
+  std::map<std::string, double> speeds(const GroundTruth& gt, Timestamp t) {
+    std::map<std::string, double> out;
+    for (const auto& g : gt.objects) {
+      const Eigen::Vector3d p = g.pose_world.translation();
+      auto it = previous_.find(g.id);
+      if (it != previous_.end() && t > it->second.first)
+        out[g.id] = (p - it->second.second).norm() / (double(t - it->second.first) * 1e-9);
+      previous_[g.id] = {t, p};
+    }
+    return out;
+  }
+  bool lifted() const {
+    for (const auto& [id, h] : heights_)
+      if ((object_.empty() || id == object_) && h.max - h.rest > lift_height_) return true;
+    return false;
+  }
   bool moved(const std::string& id, const GroundTruth& gt) const {
     const auto it = heights_.find(id);
     for (const auto& g : gt.objects)
@@ -129,7 +157,9 @@ class PoseError : public Node {
     Eigen::Vector3d first_seen = Eigen::Vector3d::Zero();
   };
   std::string object_, prefix_;
-  double lift_height_ = 0.05, rest_tolerance_ = 0.01;
+  double lift_height_ = 0.05, rest_tolerance_ = 0.01, split_speed_ = 0;
+  bool until_lifted_ = false;
+  std::map<std::string, std::pair<Timestamp, Eigen::Vector3d>> previous_;
   std::vector<double> errors_mm_;
   std::int64_t frames_ = 0, found_ = 0;
   std::map<std::string, Height> heights_;

@@ -1,6 +1,7 @@
 // graspflow_render_views: training views of one object, rendered by a sim camera node, with the
-// object's mask and depth from the sensor's own ground truth — the input `graspflow train-views`
-// needs (image, --mask, --depth). Used by tools/train_wood_cube.sh.
+// object's mask and depth from the sensor's own ground truth, and the pixel and depth of its 3D
+// centre (NNN_centre.txt) — the input `graspflow train-views` needs (image, --mask, --depth,
+// --centre). Used by tools/train_wood_cube.sh and tools/train_handover_box.sh.
 //
 // View i is rendered (a one-node graph through the embedding API) with the world randomised from seed + i (yaw and light jitter turn the object
 // and change the light); --offset moves the sensor in its mount frame, e.g. straight above the
@@ -14,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -108,6 +110,12 @@ int main(int argc, char** argv) {
       if (!cv::imwrite(base.string() + ".png", image.mat) || !cv::imwrite(base.string() + "_mask.png", mask) ||
           !cv::imwrite(base.string() + "_depth.png", mm))
         throw std::runtime_error("cannot write into '" + out_dir + "'");
+      // The object's 3D centre in this view: its pixel and depth (train-views --centre).
+      const Eigen::Vector3d c = o->pose_sensor.translation();
+      if (image.camera && image.camera->valid() && c.z() > 0) {
+        const auto px = image.camera->project(c);
+        std::ofstream(base.string() + "_centre.txt") << std::setprecision(9) << px->x() << ' ' << px->y() << ' ' << c.z() << '\n';
+      }
     }
     std::ofstream(fs::path(out_dir) / "object_size.txt") << size.x() << ',' << size.y() << ',' << size.z() << '\n';
     std::printf("wrote %d views of '%s' (size %.3f x %.3f x %.3f m) to %s\n", count, object.c_str(), size.x(), size.y(),

@@ -64,8 +64,9 @@ TrainingStep ViewClusterer::add(const TrainingImage& img) {
     centre = cv::Point2f(static_cast<float>(m.m10 / m.m00), static_cast<float>(m.m01 / m.m00));
     extent = cv::boundingRect(img.mask);
   }
+  if (img.centre) centre = *img.centre;
   if (!img.depth.empty()) CV_Assert(img.depth.type() == CV_32FC1 && img.depth.size() == img.grey.size());
-  return add(sift_.detect(img.grey, {}, img.mask), img.name, centre, extent, img.depth, img.mask);
+  return add(sift_.detect(img.grey, {}, img.mask), img.name, centre, extent, img.depth, img.mask, img.centre_depth);
 }
 
 TrainingStep ViewClusterer::found_view(const Features& f, const std::string& name, cv::Point2f centre,
@@ -100,14 +101,14 @@ TrainingStep ViewClusterer::found_view(const Features& f, const std::string& nam
 }
 
 TrainingStep ViewClusterer::add(const Features& f, const std::string& name, cv::Point2f centre, cv::Rect2f extent,
-                                const cv::Mat& depth, const cv::Mat& mask) {
+                                const cv::Mat& depth, const cv::Mat& mask, std::optional<float> known_centre_depth) {
   if (f.keypoints.empty()) throw std::invalid_argument("training image '" + name + "' has no SIFT features");
   model_.training_max_dimension =
       std::max<double>(model_.training_max_dimension, std::max(f.image_size.width, f.image_size.height));
   TrainingStep step;
   step.threshold = model_.threshold();
   step.features = static_cast<int>(f.keypoints.size());
-  const std::optional<float> dc = centre_depth(depth, mask);
+  const std::optional<float> dc = known_centre_depth && !depth.empty() ? known_centre_depth : centre_depth(depth, mask);
   if (model_.views.empty()) return found_view(f, name, centre, extent, depth, mask, dc, step);
 
   // Match to every existing view; per view keep the verified hypothesis with the most inliers.

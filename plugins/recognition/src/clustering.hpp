@@ -49,6 +49,12 @@ struct TrainingImage {
   cv::Mat grey;   // CV_8U
   cv::Mat mask;   // optional CV_8U, non-zero on the object: limits the features, gives centre and extent
   cv::Mat depth;  // optional CV_32F metres, same size; NaN or 0 = unknown
+  // Optional: where the object's 3D centre is in this image and its depth along the optical axis
+  // ([ToF-handover] §II.D: "the 3D coordinate of the object's center was recorded"). Given, the
+  // features point to it and their depths are relative to it; else the mask's centroid and the
+  // median depth of the visible surface stand in.
+  std::optional<cv::Point2f> centre;
+  std::optional<float> centre_depth;
 };
 
 enum class ClusterCase { NewCluster, NewLinkedView, Merged };
@@ -80,8 +86,10 @@ class ViewClusterer {
   // The same from features computed elsewhere; `centre` and `extent` locate the object in the
   // image, `depth` (optional) gives each feature's depth.
   // `mask` (optional) also gives the object's outline.
+  // `centre_depth` (optional) is the centre's depth the features' depths are relative to (else the
+  // median depth of the visible surface under the mask).
   TrainingStep add(const Features& f, const std::string& name, cv::Point2f centre, cv::Rect2f extent,
-                   const cv::Mat& depth = {}, const cv::Mat& mask = {});
+                   const cv::Mat& depth = {}, const cv::Mat& mask = {}, std::optional<float> centre_depth = std::nullopt);
 
   const ViewModel& model() const { return model_; }
 

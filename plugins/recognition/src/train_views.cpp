@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
                "Each image is matched to the model views so far: e <= T merges it into the view it matches,\n"
                "e > T starts a new view linked to it, no match starts a new cluster (T = 0.05 x image size)."};
   app.name("graspflow train-views");
-  std::vector<std::string> images, masks, depths;
+  std::vector<std::string> images, masks, depths, centres;
   std::string output, name = "object";
   std::vector<double> size{0, 0, 0};
   int background = -1;
@@ -54,6 +55,11 @@ int main(int argc, char** argv) {
   app.add_option("--object-size", size, "Object size W,H,D in metres")->delimiter(',')->expected(3);
   app.add_option("--mask", masks, "One mask per image (non-zero on the object)")->check(CLI::ExistingFile);
   app.add_option("--depth", depths, "One depth image per image: 16-bit millimetres or 32-bit float metres")
+      ->check(CLI::ExistingFile);
+  app.add_option("--centre", centres,
+                 "One text file per image holding 'u v z': the pixel of the object's 3D centre and its depth (m) "
+                 "along the optical axis; the features point to it and, with --depth, their depths are relative to "
+                 "it (default: the mask's centroid and the visible surface's median depth)")
       ->check(CLI::ExistingFile);
   app.add_option("--background", background,
                  "Without --mask: pixels whose channels are all >= this are background (white background: 240)")
@@ -82,6 +88,9 @@ int main(int argc, char** argv) {
     if (!depths.empty() && depths.size() != images.size())
       throw std::runtime_error("--depth: " + std::to_string(depths.size()) + " depth images for " +
                                std::to_string(images.size()) + " images (give one per image)");
+    if (!centres.empty() && centres.size() != images.size())
+      throw std::runtime_error("--centre: " + std::to_string(centres.size()) + " centre files for " +
+                               std::to_string(images.size()) + " images (give one per image)");
     for (double s : size)
       if (!std::isfinite(s) || s < 0) throw std::runtime_error("--object-size: sizes must be finite and >= 0");
     rec::ViewClusterer vc(sift, cp, name, Eigen::Vector3d(size[0], size[1], size[2]));
@@ -107,6 +116,14 @@ int main(int argc, char** argv) {
         if (d.type() == CV_16UC1) d.convertTo(t.depth, CV_32F, 0.001);
         else if (d.type() == CV_32FC1) t.depth = d;
         else throw std::runtime_error("depth '" + depths[i] + "' must be 16-bit (mm) or 32-bit float (m)");
+      }
+      if (!centres.empty()) {
+        std::ifstream in(centres[i]);
+        double u = 0, v = 0, z = 0;
+        if (!(in >> u >> v >> z) || !std::isfinite(u) || !std::isfinite(v) || !(z > 0))
+          throw std::runtime_error("centre file '" + centres[i] + "' must hold 'u v z' (pixels, metres > 0)");
+        t.centre = cv::Point2f(float(u), float(v));
+        t.centre_depth = float(z);
       }
       const rec::TrainingStep s = vc.add(t);
       char line[512], e[32] = "     -";

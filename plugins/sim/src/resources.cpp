@@ -30,6 +30,9 @@ Contract SimWorldResource::describe() {
                   "randomisation: +- metres (per axis) by which each scripted mocap path (the handover's hand) and "
                   "the objects welded to it are moved")
       .range(0, 1);
+  c.param<double>("path_start", 0.0, "s into the scripted mocap paths at which the world starts (the handover's hand "
+                                      "holds the box still from 20 s)")
+      .range(0, 1e6);
   c.param<std::vector<std::string>>("place", std::vector<std::string>{},
                                     "objects put at known places before the randomisation: 'ID X Y [YAW_DEG]' each, world "
                                     "metres (the height as in the scene)");
@@ -45,6 +48,7 @@ std::shared_ptr<World> SimWorldResource::create(ResourceContext& ctx) {
   options.light_jitter = p.get<double>("light_jitter");
   options.texture_jitter = p.get<double>("texture_jitter");
   options.path_jitter_m = p.get<double>("path_jitter");
+  options.path_start_s = p.get<double>("path_start");
   for (const std::string& entry : p.get<std::vector<std::string>>("place")) {
     std::istringstream in(entry);
     WorldOptions::Placement pl;

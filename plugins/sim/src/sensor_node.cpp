@@ -38,6 +38,11 @@ void SensorNode::declare_common(Contract& c, int width, int height, double fps, 
   c.param<double>("fovy", 0.0, "vertical field of view, degrees; 0: the model camera's fovy").range(0, 179);
   c.param<double>("fps", fps, "frame rate; frame i is stamped i / fps seconds of simulation time").range(1e-3, 1e4);
   c.param<std::int64_t>("count", -1, "frames to produce; -1: until the graph stops").at_least(-1);
+  c.param<bool>("live", false,
+                "a live camera: a frame is never stamped before the simulation clock (frame times stay on the 1 / fps "
+                "grid), so while an arm's motion advances the clock the frames it would have taken meanwhile are "
+                "skipped, as a running camera's are by a consumer that was busy; for closed loops (the handover "
+                "cell). Which frames are skipped depends on thread timing: runs are not frame-for-frame repeatable");
   c.param<std::int64_t>("seed", 0, "seed of the sensor noise (the world's randomisation has its own, in sim_world)")
       .at_least(0);
   c.param<bool>("masks", true, "render a segmentation for the ground truth's masks, boxes and visibility; false: poses only (faster)");
@@ -113,7 +118,12 @@ bool SensorNode::begin_frame(NodeContext& ctx) {
     ctx.close();
     return false;
   }
-  const std::int64_t t = ctx.invocation() * period_ns_;
+  std::int64_t t = ctx.invocation() * period_ns_;
+  if (ctx.params().get<bool>("live")) {
+    const auto now = static_cast<std::int64_t>(std::ceil(world_->time() * 1e9 / double(period_ns_) - 1e-6)) * period_ns_;
+    t = last_ns_ < 0 ? std::max<std::int64_t>(0, now) : std::max(last_ns_ + period_ns_, now);
+  }
+  last_ns_ = t;
   ctx.set_timestamp(t);
   world_->state_at(t, data_.get());
   return true;

@@ -218,6 +218,7 @@ void World::read_waypoints() {
 }
 
 void World::apply_waypoints(double time) {
+  time += options_.path_start_s;
   for (const auto& w : waypoints_) {
     // Piecewise-linear in time, held at the ends: a slow, repeatable "hand" motion.
     Eigen::Vector3d p = w.p.back();

@@ -37,6 +37,9 @@ struct WorldOptions {
   // Uniform +-jitter (m, per axis) of one offset per scripted mocap path ("waypoints:BODY"): the
   // whole path moves by it, and so do the free objects welded to that body (the handed-over box).
   double path_jitter_m = 0;
+  // Seconds into the scripted paths at which the world starts (the handover's hand: 20 starts it
+  // holding the box still). Not a randomisation.
+  double path_start_s = 0;
   // Objects put at a given place before the randomisation (an error analysis at known positions):
   // world x, y in metres, the height as in the scene; yaw in degrees about z (NaN: as in the scene).
   struct Placement {
@@ -50,7 +53,7 @@ struct WorldOptions {
   bool operator==(const WorldOptions& o) const {
     return seed == o.seed && pose_jitter_m == o.pose_jitter_m && yaw_jitter_deg == o.yaw_jitter_deg &&
            light_jitter == o.light_jitter && texture_jitter == o.texture_jitter && path_jitter_m == o.path_jitter_m &&
-           place == o.place;
+           path_start_s == o.path_start_s && place == o.place;
   }
   bool randomised() const {
     return pose_jitter_m > 0 || yaw_jitter_deg > 0 || light_jitter > 0 || texture_jitter > 0 || path_jitter_m > 0;

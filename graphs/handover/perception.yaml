@@ -1,0 +1,30 @@
+# The handover cell's perception ([ToF-handover] §II.A-D): the ToF cloud averaged over three
+# frames with unsteady points dropped, carried into the lab image by 10x10 cells of minimum depth
+# (occlusion), SIFT on the lab image around the last detection (+50 px), the box's view-clustered
+# model with an affine refinement, and the centre's depth from the matched features' votes.
+description: handover perception - ToF filtering and registration, SIFT recognition, votes -> 3D centre
+args: {filter_frames: 3, cell: 10, near_band: 0.03}
+nodes:
+  filter:  {type: tof_variance_filter, params: {frames: "${filter_frames}", max_sigma: 0.02}}
+  # The ToF and the lab camera are two free-running cameras: each lab frame takes the newest ToF
+  # frame (a lab frame never waits for a ToF one, so every lab frame gets a depth), and one more
+  # than a period away gives no depth (no target that frame) rather than the box of another moment.
+  # near_band: each cell's depth the median of its points within 3 cm of its minimum, not the
+  # minimum itself (the minimum of a dozen noisy returns is ~1 cm too near; docs/setups/handover.md).
+  to_lab:  {type: tof_to_camera, params: {cell: "${cell}", near_band: "${near_band}", max_skew_ms: 34},
+            sync: {policy: latest, primary: image}}
+  sift:    {type: sift_features, params: {roi_border: 50}}
+  find:    {type: view_cluster_recognizer, params: {model: ../models/handover_box.yml.gz, min_inliers: 8}}
+  # The votes' depths are relative to the box's 3D centre (tools/train_handover_box.sh), so no
+  # offset is added to what they give.
+  locate:  {type: pixel_to_world, params: {target_frame: wam_base, depth_from: votes, window: 3,
+                                           centre_offset: none, max_width: 0.2}}
+edges:
+  - tof.cloud -> filter.cloud
+  - filter.cloud -> to_lab.cloud
+  - lab.image -> to_lab.image
+  - lab.image -> sift.image
+  - sift.features -> find.features
+  - {from: find.detections, to: sift.roi, back_edge: true}
+  - find.objects -> locate.objects
+  - to_lab.depth -> locate.depth
