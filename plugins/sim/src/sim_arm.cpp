@@ -123,6 +123,7 @@ SimArm::SimArm(arms::MotionGuard guard, std::shared_ptr<const arms::IkSolver> ik
   for (const auto& name : cfg_.joints) {
     const int j = id_of(m, mjOBJ_JOINT, name, "joint");
     const int a = actuator_of(j);
+    arm_root_ = m->body_rootid[m->jnt_bodyid[j]];
     qadr_.push_back(m->jnt_qposadr[j]);
     dadr_.push_back(m->jnt_dofadr[j]);
     act_.push_back(a);
@@ -222,6 +223,21 @@ bool SimArm::do_wait_motion(double timeout_s, const arms::Interrupt& interrupt) 
     std::ostringstream why;
     why << "sim arm did not reach the end of its trajectory within " << timeout_s
         << " s of simulation time (largest joint error " << (s.q - traj_.q.back()).cwiseAbs().maxCoeff() << ")";
+    // What holds it: the contacts of the arm's bodies (a collision is the usual reason).
+    world_->with_data([&](mjModel* m, mjData* d) {
+      std::string touching;
+      auto name = [&](int geom) {
+        const char* g = mj_id2name(m, mjOBJ_GEOM, geom);
+        const char* b = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[geom]);
+        return std::string(g ? g : b ? b : "?");
+      };
+      for (int i = 0; i < d->ncon && touching.size() < 300; ++i) {
+        const mjContact& c = d->contact[i];
+        const int b1 = m->body_rootid[m->geom_bodyid[c.geom1]], b2 = m->body_rootid[m->geom_bodyid[c.geom2]];
+        if (b1 == arm_root_ || b2 == arm_root_) touching += (touching.empty() ? "" : ", ") + name(c.geom1) + " - " + name(c.geom2);
+      }
+      if (!touching.empty()) why << "; in contact: " << touching;
+    });
     throw BackendError(why.str());
   }
   return true;

@@ -92,6 +92,7 @@ class SimArm : public arms::ArmBackend {
   std::shared_ptr<World> world_;
   SimArmConfig cfg_;
   std::vector<int> qadr_, dadr_, act_;
+  int arm_root_ = -1;  // the root body of the arm's kinematic tree (its contacts, when a motion fails)
   std::vector<double> feed_forward_;  // damping / kp per joint
   int controller_ = -1;
 

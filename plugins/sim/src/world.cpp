@@ -89,6 +89,7 @@ World::World(const std::string& scene_file, const WorldOptions& options)
     find_objects();
     read_waypoints();
     apply_placements();
+    start_paths_late();
     randomise();
     apply_waypoints(0);
     mj_forward(model_, data_);
@@ -217,21 +218,20 @@ void World::read_waypoints() {
   }
 }
 
-void World::apply_waypoints(double time) {
-  time += options_.path_start_s;
-  for (const auto& w : waypoints_) {
-    // Piecewise-linear in time, held at the ends: a slow, repeatable "hand" motion.
-    Eigen::Vector3d p = w.p.back();
-    if (time <= w.t.front()) {
-      p = w.p.front();
-    } else {
-      for (std::size_t k = 1; k < w.t.size(); ++k)
-        if (time < w.t[k]) {
-          const double a = (time - w.t[k - 1]) / std::max(1e-12, w.t[k] - w.t[k - 1]);
-          p = (1 - a) * w.p[k - 1] + a * w.p[k];
-          break;
-        }
+// Piecewise-linear in time, held at the ends: a slow, repeatable "hand" motion.
+Eigen::Vector3d World::path_position(const Waypoints& w, double time) {
+  if (time <= w.t.front()) return w.p.front();
+  for (std::size_t k = 1; k < w.t.size(); ++k)
+    if (time < w.t[k]) {
+      const double a = (time - w.t[k - 1]) / std::max(1e-12, w.t[k] - w.t[k - 1]);
+      return (1 - a) * w.p[k - 1] + a * w.p[k];
     }
+  return w.p.back();
+}
+
+void World::apply_waypoints(double time) {
+  for (const auto& w : waypoints_) {
+    const Eigen::Vector3d p = path_position(w, time + options_.path_start_s);
     for (int k = 0; k < 3; ++k) data_->mocap_pos[3 * w.mocap + k] = p[k];
   }
 }
@@ -266,17 +266,30 @@ void World::jitter_paths() {
     const Eigen::Vector3d d(options_.path_jitter_m * unit(rng), options_.path_jitter_m * unit(rng),
                             options_.path_jitter_m * unit(rng));
     for (auto& p : w.p) p += d;
-    // Free objects welded to the moved body move with it, so the weld holds them where it did.
-    for (int e = 0; e < model_->neq; ++e) {
-      if (model_->eq_type[e] != mjEQ_WELD) continue;
-      const int b1 = model_->eq_obj1id[e], b2 = model_->eq_obj2id[e];
-      const int other = model_->body_mocapid[b2] == w.mocap ? b1 : model_->body_mocapid[b1] == w.mocap ? b2 : -1;
-      if (other < 0) continue;
-      const int j = model_->body_jntadr[other];
-      if (j < 0 || model_->jnt_type[j] != mjJNT_FREE) continue;
-      mjtNum* q = data_->qpos + model_->jnt_qposadr[j];
-      for (int k = 0; k < 3; ++k) q[k] += d[k];
-    }
+    shift_welded(w.mocap, d);
+  }
+}
+
+// Free objects welded to the mocap body move with it, so the weld holds them where it did.
+void World::shift_welded(int mocap, const Eigen::Vector3d& d) {
+  for (int e = 0; e < model_->neq; ++e) {
+    if (model_->eq_type[e] != mjEQ_WELD) continue;
+    const int b1 = model_->eq_obj1id[e], b2 = model_->eq_obj2id[e];
+    const int other = model_->body_mocapid[b2] == mocap ? b1 : model_->body_mocapid[b1] == mocap ? b2 : -1;
+    if (other < 0) continue;
+    const int j = model_->body_jntadr[other];
+    if (j < 0 || model_->jnt_type[j] != mjJNT_FREE) continue;
+    mjtNum* q = data_->qpos + model_->jnt_qposadr[j];
+    for (int k = 0; k < 3; ++k) q[k] += d[k];
+  }
+}
+
+// path_start: the objects welded to a path start where its body is at that time, not at t = 0.
+void World::start_paths_late() {
+  if (options_.path_start_s <= 0) return;
+  for (const auto& w : waypoints_) {
+    const Eigen::Vector3d at0 = path_position(w, 0), at_start = path_position(w, options_.path_start_s);
+    shift_welded(w.mocap, at_start - at0);
   }
 }
 

@@ -148,9 +148,12 @@ class World {
     std::vector<double> t;
     std::vector<Eigen::Vector3d> p;
   };
+  static Eigen::Vector3d path_position(const Waypoints& w, double time);
   void apply_placements();  // throws SimError for an unknown or fixed object
   void randomise();
   void jitter_paths();  // path_jitter_m, from its own random stream
+  void start_paths_late();  // path_start_s: welded objects moved to where their path is then
+  void shift_welded(int mocap, const Eigen::Vector3d& d);
   void read_initial_joints();
   void find_actuated_dofs();
   void find_objects();

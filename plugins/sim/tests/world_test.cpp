@@ -80,6 +80,26 @@ TEST(SimWorld, PathJitterMovesTheHandAndTheBoxItHoldsTogether) {
   EXPECT_GT((box_at(8, 0.05, 0).second - moved0.second).norm(), 1e-3);  // another seed, another offset
 }
 
+// path_start: the world begins that far into the hand's path, the box already in the hand there
+// (no jump of the welded box at the start): its pose at 0 of a late start is the pose at 12 s of
+// the plain world.
+TEST(SimWorld, PathStartBeginsWithTheHandAndTheBoxWhereThePathIsThen) {
+  gs::World plain(scene("handover.xml"));
+  auto d = plain.make_data();
+  plain.state_at(12'000'000'000, d.get());
+  const Eigen::Vector3d box12 = plain.body_pose(d.get(), plain.body_id("obj_box")).translation();
+  gs::WorldOptions o;
+  o.path_start_s = 12;
+  gs::World late(scene("handover.xml"), o);
+  auto l = late.make_data();
+  late.state_at(0, l.get());
+  EXPECT_LT((late.body_pose(l.get(), late.body_id("obj_box")).translation() - box12).norm(), 0.003);
+  late.state_at(100'000'000, l.get());  // and it stays in the hand
+  plain.state_at(12'100'000'000, d.get());
+  EXPECT_LT((late.body_pose(l.get(), late.body_id("obj_box")).translation() -
+             plain.body_pose(d.get(), plain.body_id("obj_box")).translation()).norm(), 0.003);
+}
+
 TEST(SimWorld, RandomisationIsSeeded) {
   auto pose_of = [](std::uint64_t seed) {
     gs::WorldOptions o;
