@@ -4,7 +4,8 @@
 // cell's palm-down approach, and concurrent solves.
 //
 // GRASPFLOW_WAM_IK_POSES sets the number of random poses (default 10,000 in an optimised build,
-// 1,000 with sanitizers or assertions, at the same 99.5 % bar).
+// 1,000 with assertions, 400 with sanitizers (a sanitized solve is ~40x slower), at the same
+// 99.5 % bar).
 #include <gtest/gtest.h>
 
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -38,7 +39,9 @@ constexpr double kPi = 3.14159265358979323846;
 
 int pose_count() {
   if (const char* env = std::getenv("GRASPFLOW_WAM_IK_POSES")) return std::max(1, std::atoi(env));
-#if defined(GRASPFLOW_SANITIZED) || !defined(NDEBUG)
+#if defined(GRASPFLOW_SANITIZED)
+  return 400;
+#elif !defined(NDEBUG)
   return 1000;
 #else
   return 10000;
@@ -288,22 +291,30 @@ TEST(WamKdlIk, ConcurrentSolvesMatchSerialOnes) {
   std::mt19937 rng(13);
   std::vector<Eigen::Isometry3d> poses;
   std::vector<JointVector> seeds;
-  for (int k = 0; k < 100; ++k) {
+#if defined(GRASPFLOW_SANITIZED)
+  const int n = 20;  // the point is the races the sanitizers look for, not the count
+#else
+  const int n = 100;
+#endif
+  for (int k = 0; k < n; ++k) {
     poses.push_back(m.fk(random_q(m, rng)));
     seeds.push_back(random_q(m, rng));
   }
   std::vector<IkResult> serial;
-  for (int k = 0; k < 100; ++k) serial.push_back(ik.nearest(poses[k], seeds[k]));
-  std::vector<std::vector<IkResult>> parallel(4, std::vector<IkResult>(100));
+  for (int k = 0; k < n; ++k) serial.push_back(ik.nearest(poses[k], seeds[k]));
+  std::vector<std::vector<IkResult>> parallel(4, std::vector<IkResult>(static_cast<std::size_t>(n)));
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
     threads.emplace_back([&, t] {
-      for (int k = 0; k < 100; ++k) parallel[t][k] = ik.nearest(poses[(k + 25 * t) % 100], seeds[(k + 25 * t) % 100]);
+      for (int k = 0; k < n; ++k) {
+        const int i = (k + n / 4 * t) % n;
+        parallel[std::size_t(t)][std::size_t(k)] = ik.nearest(poses[std::size_t(i)], seeds[std::size_t(i)]);
+      }
     });
   for (auto& th : threads) th.join();
   for (int t = 0; t < 4; ++t)
-    for (int k = 0; k < 100; ++k) {
-      const IkResult& a = serial[(k + 25 * t) % 100];
+    for (int k = 0; k < n; ++k) {
+      const IkResult& a = serial[std::size_t((k + n / 4 * t) % n)];
       const IkResult& b = parallel[t][k];
       ASSERT_EQ(a.ok, b.ok);
       if (a.ok) {

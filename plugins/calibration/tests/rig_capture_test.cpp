@@ -29,8 +29,10 @@ TEST(RigCaptureSim, TofToLabCameraExtrinsicsFromTheKeptPairsAreWithinTheBar) {
   const fs::path dir = fs::path(::testing::TempDir()) / ("graspflow_rig_capture_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const std::string pics = (dir / "pictures").string();
+  // One frame a second: the board holds each pose 1 s, so every frame is a new pose (the graph's
+  // 4 fps keep only one of four, and tof_virtual_camera's KNN is most of a frame's time).
   const ShellRun run = sh(std::string(GRASPFLOW_CLI) + " run '" + GRASPFLOW_SOURCE_DIR +
-                          "/graphs/calibration/handover_tof_lab_sim.yaml' -q --set capture.count=14 --set capture.pictures='" + pics + "'");
+                          "/graphs/calibration/handover_tof_lab_sim.yaml' -q --set capture.count=14 --set lab.fps=1 --set tof.fps=1 --set capture.pictures='" + pics + "'");
   ASSERT_EQ(run.status, 0) << run.output;
   ASSERT_TRUE(fs::exists(fs::path(pics) / "tof_13.png"));
   // The ToF pictures are tof_virtual_camera's infrared images ([ToF-handover] §II.A: a camera at
