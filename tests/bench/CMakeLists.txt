@@ -78,3 +78,26 @@ if(TARGET graspflow_stereo_core AND TARGET graspflow_sim)
     set_tests_properties(stereo_bench_quick PROPERTIES LABELS "bench;stereo" TIMEOUT 300)
   endif()
 endif()
+
+# The handover cell's perception ([ToF-handover]; graphs/handover/perception.yaml) in handover.yaml,
+# fed by replay sources with the frames rendered once by graphs/handover/cell.yaml's simulated SR4000
+# and lab camera: ROI tracking at 2 and 1 threads against the ROI off, fps and the latency from
+# the lab frame to the arm's targets; `--figures DIR` writes the paper's Fig. 3 (handover_bench.cpp).
+if(TARGET graspflow_tof AND TARGET graspflow_sim AND TARGET graspflow_features AND TARGET graspflow_recognition
+   AND TARGET graspflow_geometry)
+  find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+  find_package(PCL REQUIRED COMPONENTS common)
+  add_executable(handover_bench handover_bench.cpp)
+  target_include_directories(handover_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(handover_bench PRIVATE graspflow_core opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
+    ${PCL_COMMON_LIBRARIES} benchmark::benchmark)
+  target_compile_definitions(handover_bench PRIVATE
+    GRASPFLOW_PLUGIN_DIR="${GRASPFLOW_PLUGIN_OUTPUT_DIR}"
+    GRASPFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(handover_bench graspflow_tof graspflow_sim graspflow_features graspflow_recognition graspflow_geometry)
+  graspflow_warnings(handover_bench)
+  if(GRASPFLOW_BUILD_TESTS)
+    add_test(NAME handover_bench_quick COMMAND handover_bench --quick)
+    set_tests_properties(handover_bench_quick PROPERTIES LABELS "bench;tof" TIMEOUT 300)
+  endif()
+endif()
