@@ -7,7 +7,8 @@ description: The Barrett WAM takes the printed box from the user's moving hand, 
 # `filter_frames: 1` and `cell: 1` switch off the variance
 # filter and the occlusion cells (the ablation). The real arm: --set robot=wam. Pictures of the
 # cell from its overview camera: --set overview=pictures --set pictures=DIR.
-args: {seed: 0, path_jitter: 0.0, path_start: 0.0, robot: sim, filter_frames: 3, cell: 10, near_band: 0.03, overview: none}
+args: {seed: 0, path_jitter: 0.0, path_start: 0.0, robot: sim, filter_frames: 3, cell: 10, near_band: 0.03, max_gap_ms: 50,
+       overview: none}
 include: [handover/cell.yaml, handover/perception.yaml, "handover/arm_${robot}.yaml", "handover/overview_${overview}.yaml"]
 resources:
   # Step 1 starts upright in the paper; here from a palm-down pose 25-30 cm above and behind the

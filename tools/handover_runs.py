@@ -8,9 +8,9 @@
 Each run: `graspflow run graphs/handover_tof_wam.yaml --set seed=S --set path_jitter=0.05
 --set path_start=12` (the hand carries the box for the last 8 s of its loop, then holds it
 still; the seed moves the whole path by up to +-5 cm per axis), its report JSON kept under DIR.
---ablation adds the variants without the variance filter, without the occlusion cells, with the
-paper's cell minimum, with the similarity instead of the affine refinement and with the centre
-pixel's depth instead of the votes'.
+--ablation adds the variants: the variance filter without its gap rule, no variance filter, no
+occlusion cells, the paper's cell minimum, the similarity instead of the affine refinement, the
+centre pixel's depth instead of the votes'.
 """
 import argparse
 import json
@@ -21,7 +21,8 @@ import sys
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 CONFIGS = {
-    "graspflow (filter 3, cells 10 near-median, affine, votes)": [],
+    "graspflow (filter 3 + gap rule, cells 10 near-median, affine, votes)": [],
+    "filter without the gap rule (max_gap_ms 0)": ["max_gap_ms=0"],
     "no variance filter (filter_frames 1)": ["filter_frames=1"],
     "no occlusion cells (cell 1: z-buffer)": ["cell=1"],
     "paper's cell minimum (near_band 0)": ["near_band=0"],

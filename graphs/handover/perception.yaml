@@ -3,9 +3,11 @@
 # (occlusion), SIFT on the lab image around the last detection (+50 px), the box's view-clustered
 # model with an affine refinement, and the centre's depth from the matched features' votes.
 description: handover perception - ToF filtering and registration, SIFT recognition, votes -> 3D centre
-args: {filter_frames: 3, cell: 10, near_band: 0.03}
+args: {filter_frames: 3, cell: 10, near_band: 0.03, max_gap_ms: 50}
 nodes:
-  filter:  {type: tof_variance_filter, params: {frames: "${filter_frames}", max_sigma: 0.02}}
+  # max_gap_ms: while the arm moves, the live cameras skip frames; three frames seconds apart are
+  # no average of one moment (the moving box's error was 3.5-9 mm with them, 1-3 mm without the filter).
+  filter:  {type: tof_variance_filter, params: {frames: "${filter_frames}", max_sigma: 0.02, max_gap_ms: "${max_gap_ms}"}}
   # The ToF and the lab camera are two free-running cameras: each lab frame takes the newest ToF
   # frame (a lab frame never waits for a ToF one, so every lab frame gets a depth), and one more
   # than a period away gives no depth (no target that frame) rather than the box of another moment.

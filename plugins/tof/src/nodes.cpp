@@ -126,20 +126,29 @@ class TofVarianceFilter : public gf::Node {
     c.param<std::string>("warmup", "average",
                          "before N frames: average the frames so far (the first passes as it is), or drop every point")
         .one_of({"average", "drop"});
+    c.param<double>("max_gap_ms", 0.0,
+                    "frames further apart than this start the window again (frames lost or skipped: an average over "
+                    "them would mix where a moving object was then with where it is now); 0: never")
+        .at_least(0);
     return c;
   }
 
   void start(gf::NodeContext& ctx) override {
     const auto& p = ctx.params();
-    tof::VarianceFilterParams vp;
-    vp.frames = p.get<int>("frames");
-    vp.max_sigma_m = p.get<double>("max_sigma");
-    vp.warmup_average = p.get<std::string>("warmup") == "average";
-    filter_ = std::make_unique<tof::VarianceFilter>(vp);
+    vp_.frames = p.get<int>("frames");
+    vp_.max_sigma_m = p.get<double>("max_sigma");
+    vp_.warmup_average = p.get<std::string>("warmup") == "average";
+    max_gap_ns_ = static_cast<gf::Timestamp>(p.get<double>("max_gap_ms") * 1e6);
+    filter_ = std::make_unique<tof::VarianceFilter>(vp_);
   }
 
   void process(gf::NodeContext& ctx) override {
     const auto& in = ctx.in<gf::PointCloud>("cloud");
+    if (max_gap_ns_ > 0 && last_ts_ && ctx.timestamp() - *last_ts_ > max_gap_ns_) {
+      filter_ = std::make_unique<tof::VarianceFilter>(vp_);
+      ctx.record("variance_window_restarts", 1);
+    }
+    last_ts_ = ctx.timestamp();
     gf::PointCloud out;
     try {
       out = filter_->add(in);
@@ -156,6 +165,9 @@ class TofVarianceFilter : public gf::Node {
   }
 
  private:
+  tof::VarianceFilterParams vp_;
+  gf::Timestamp max_gap_ns_ = 0;
+  std::optional<gf::Timestamp> last_ts_;
   std::unique_ptr<tof::VarianceFilter> filter_;
 };
 

@@ -11,6 +11,23 @@ namespace gf = graspflow;
 
 namespace {
 
+// The closed loop runs on live sim cameras, whose frame times follow the simulation clock that
+// the faster sensor pushes ahead; under a sanitizer's ~10x slowdown the two cameras drift apart
+// by more than tof_to_camera's max_skew_ms, so no frame gets a depth (measured: 145 of 150), and a
+// run takes ~4 min. The nodes of the chain are covered under the sanitizers by their own tests
+// (tof, recognition, geometry, servo_pick); this end-to-end test runs in the optimised build.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
 gf::RunResult run_cell(const std::vector<std::string>& sets, std::int64_t frames) {
   gf::PluginRegistry reg;
   std::vector<std::string> errors;
@@ -38,6 +55,7 @@ double metric(const gf::RunResult& r, const std::string& name, double fallback =
 }  // namespace
 
 TEST(HandoverGraph, TheWamTakesTheBoxTheToFAndTheLabCameraLocated) {
+  if (kSanitized) GTEST_SKIP() << "the live cameras' timing under a sanitizer (see kSanitized)";
   const gf::RunResult r = run_cell({}, 150);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(metric(r, "grasp_attempts"), 1);
@@ -48,6 +66,7 @@ TEST(HandoverGraph, TheWamTakesTheBoxTheToFAndTheLabCameraLocated) {
 }
 
 TEST(HandoverGraph, NoRecognitionMovesNothingBeyondTheStartPose) {
+  if (kSanitized) GTEST_SKIP() << "the live cameras' timing under a sanitizer (see kSanitized)";
   // A recogniser that needs more inliers than the box has: no target ever, so the arm never moves.
   const gf::RunResult r = run_cell({"find.min_inliers=100000"}, 40);
   ASSERT_TRUE(r.ok) << r.error;

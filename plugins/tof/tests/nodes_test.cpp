@@ -97,6 +97,27 @@ TEST(TofVarianceFilterNode, FiltersAndRefusesAnUnorganizedCloudNamingThePort) {
   }
 }
 
+// Frames further apart than max_gap_ms start the window again: the wall 20 cm nearer after a
+// 1 s gap is the new depth, not a window mixing both (dropped), as it is without the gap rule.
+TEST(TofVarianceFilterNode, AGapInTheFramesStartsTheWindowAgain) {
+  for (const char* gap : {"0", "50"}) {
+    auto node = runner("tof_variance_filter");
+    node.params(std::string("{frames: 3, max_sigma: 0.01, max_gap_ms: ") + gap + "}");
+    node.push<gf::PointCloud>("cloud", wall_cloud(1.0), 0);
+    node.push<gf::PointCloud>("cloud", wall_cloud(1.0), 33'000'000);
+    node.push<gf::PointCloud>("cloud", wall_cloud(1.2), 1'033'000'000);
+    const auto r = node.run();
+    ASSERT_TRUE(r.ok) << r.error;
+    ASSERT_EQ(node.outputs("cloud").size(), 3u);
+    const float z = node.outputs("cloud")[2].get<gf::PointCloud>().cloud.points[1000].z;
+    if (std::string(gap) == "0") {
+      EXPECT_FALSE(std::isfinite(z));
+    } else {
+      EXPECT_NEAR(z, wall_cloud(1.2).cloud.points[1000].z, 1e-5);  // the new frame as it came
+    }
+  }
+}
+
 // ------------------------------------------------------------------ tof_to_camera (in a graph: it needs frames)
 gf::CameraModel lab_camera(int w = 640, int h = 480) {
   gf::CameraModel c;
