@@ -29,6 +29,8 @@ PACKAGES=(
   librosbag-dev libcv-bridge-dev libimage-transport-dev libtf2-ros-dev libsensor-msgs-dev libgeometry-msgs-dev
   libstd-srvs-dev python3-gencpp python3-genmsg ros-message-generation ros-std-msgs
   python3-rostopic python3-rosbag python3-roslaunch python3-sensor-msgs python3-geometry-msgs python3-tf2-msgs
+  # the fake wam_node of the WAM backend's tests (rospy, with message classes made by genpy)
+  python3-rospy python3-genpy
 )
 JOBS=${JOBS:-$(nproc)}
 BUILD_DIR=${BUILD_DIR:-build}
