@@ -297,7 +297,7 @@ Contract ServoPickResource::describe() {
   c.param<double>("gripper_force", 40.0, "N").range(1, 500);
   c.param<double>("speed", 0.5, "fraction of the arm's joint velocity limits").range(0.01, 1);
   c.param<double>("acceleration", 0.5, "fraction of the arm's joint acceleration limits").range(0.01, 1);
-  c.param<double>("period", 0.002, "s between trajectory samples").range(0.001, 0.1);
+  c.param<double>("period", 0.008, "s between trajectory samples (wam_arm streams at 125 Hz)").range(0.001, 0.1);
   c.param<double>("motion_timeout", 30.0, "s per motion beyond its planned duration").range(1, 600);
   return c;
 }

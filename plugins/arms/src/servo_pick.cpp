@@ -63,12 +63,12 @@ PickResult ServoPick::move_to(PickCell& cell, const JointVector& goal, const std
   try {
     traj = arm.guard().fit({now, goal}, now, l.max_velocity * cfg_.speed_scale, l.max_acceleration * cfg_.acceleration_scale,
                            cfg_.period);
+    arm.execute(traj);  // the guard checks again against the state then (GuardError: nothing was sent)
   } catch (const GuardError& e) {
     out.status = PickResult::Status::Rejected;
     out.message = "motion '" + step + "' rejected by the guard: " + e.what() + "; nothing was sent";
     return out;
   }
-  arm.execute(traj);
   try {
     arm.wait_motion(cfg_.motion_timeout + traj.duration(), cell.should_stop);
   } catch (const MotionInterrupted& e) {
@@ -156,9 +156,10 @@ PickResult ServoPick::on_target(PickCell& cell, const PickTarget& target) {
     hand.wait(cfg_.gripper_timeout);
     out.steps.push_back("close");
     out.holding = hand.status().holding();
-    Eigen::Isometry3d up = arm.model().fk(arm.joint_state().q);
+    const JointVector closed_at = arm.joint_state().q;
+    Eigen::Isometry3d up = arm.model().fk(closed_at);
     up.translation().z() += cfg_.lift;
-    const CartesianPath lift = plan_cartesian(arm.ik(), arm.joint_state().q, up, cfg_.path);
+    const CartesianPath lift = plan_cartesian(arm.ik(), closed_at, up, cfg_.path);
     phase_ = Phase::Done;
     if (!lift.complete()) {
       out.status = PickResult::Status::Done;
@@ -169,14 +170,14 @@ PickResult ServoPick::on_target(PickCell& cell, const PickTarget& target) {
     const SafetyLimits& l = arm.guard().limits();
     JointTrajectory traj;
     try {
-      traj = arm.guard().fit(lift.q, arm.joint_state().q, l.max_velocity * cfg_.speed_scale,
+      traj = arm.guard().fit(lift.q, lift.q.front(), l.max_velocity * cfg_.speed_scale,
                              l.max_acceleration * cfg_.acceleration_scale, cfg_.period);
+      arm.execute(traj);
     } catch (const GuardError& e) {
       out.status = PickResult::Status::Done;
       out.message = std::string("closed, the lift rejected by the guard: ") + e.what() + "; the arm holds";
       return out;
     }
-    arm.execute(traj);
     try {
       arm.wait_motion(cfg_.motion_timeout + traj.duration(), cell.should_stop);
     } catch (const MotionInterrupted& e) {

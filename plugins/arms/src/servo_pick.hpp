@@ -45,7 +45,9 @@ struct ServoPickConfig {
   double gripper_force = 40;
   double speed_scale = 0.5;
   double acceleration_scale = 0.5;
-  double period = 0.002;          // s between trajectory samples (the WAM's 500 Hz loop)
+  // s between trajectory samples: wam_arm streams at 125 Hz; and the guard's check of the first
+  // step against the arm's state then (a settling arm drifts a few mrad) scales with 1 / period.
+  double period = 0.008;
   double motion_timeout = 30;
   double gripper_timeout = 5;
   CartesianPathOptions path;      // the lift
