@@ -30,6 +30,7 @@
 #include <string>
 #include <thread>
 
+#include "bench_run.hpp"
 #include "bench_stats.hpp"
 #include "buffer_pool.hpp"  // the core's frame-buffer pool, for the plain loop
 #include "graspflow/runtime.hpp"
@@ -437,7 +438,7 @@ int main(int argc, char** argv) {
 #endif
 
   const int reps = g_quick ? 1 : 5;
-  std::vector<std::pair<const char*, void (*)(benchmark::State&)>> all = {
+  graspflow::bench::BenchmarkList all = {
       {"BM_Chain0", BM_Chain0},
       {"BM_Chain10", BM_Chain10},
       {"BM_Chain10_2threads", BM_Chain10_2threads},
@@ -455,24 +456,13 @@ int main(int argc, char** argv) {
     all.emplace_back("BM_Pipeline640_Nodelet2", BM_Pipeline640_Nodelet2);
   }
 #endif
-  for (const auto& [name, fn] : all) {
-    auto* b = benchmark::RegisterBenchmark(name, [name = std::string(name), fn = fn](benchmark::State& s) {
-      g_current = name;
-      fn(s);
-    });
-    b->Unit(benchmark::kMillisecond)->Iterations(1);
+  const auto registered = graspflow::bench::register_each(all, reps, g_current);
+  for (std::size_t i = 0; i < all.size(); ++i) {
     // The nodelet processes report their own timed run (start-up and warm-up excluded).
-    if (std::strstr(name, "Nodelet")) b->UseManualTime();
-    else b->UseRealTime();
-    if (reps > 1) b->Repetitions(reps)->ReportAggregatesOnly(true);
+    if (std::strstr(all[i].first, "Nodelet")) registered[i]->UseManualTime();
+    else registered[i]->UseRealTime();
   }
-  // Repetitions of all benchmarks in random order ("alternating runs"): whatever else the
-  // machine does then slows baseline and graph alike instead of one of them.
-  std::string interleave = "--benchmark_enable_random_interleaving=true";
-  if (std::none_of(args.begin(), args.end(), [](const char* a) { return std::strstr(a, "random_interleaving"); }))
-    args.insert(args.begin() + 1, interleave.data());
-  int n = static_cast<int>(args.size());
-  benchmark::Initialize(&n, args.data());
+  graspflow::bench::initialize_interleaved(args);
   ring();  // drawn before any clock starts
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);

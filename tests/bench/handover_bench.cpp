@@ -45,6 +45,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_run.hpp"
 #include "bench_stats.hpp"
 #include "graspflow/runtime.hpp"
 #include "graspflow/types/grasp_targets.hpp"
@@ -487,23 +488,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   const int reps = g_quick ? 1 : g_repeat;
-  const std::vector<std::pair<const char*, void (*)(benchmark::State&)>> all = {
+  const graspflow::bench::BenchmarkList all = {
       {kRuns[0], BM_Handover_Roi2}, {kRuns[1], BM_Handover_Roi1}, {kRuns[2], BM_Handover_NoRoi2},
       {kRuns[3], BM_Handover_Roi2_Paced30}, {kRuns[4], BM_Handover_NoRoi2_Paced30}};
-  for (const auto& [name, fn] : all) {
-    auto* b = benchmark::RegisterBenchmark(name, [name = std::string(name), fn = fn](benchmark::State& s) {
-      g_current = name;
-      fn(s);
-    });
-    b->Unit(benchmark::kMillisecond)->Iterations(1)->UseManualTime();
-    if (reps > 1) b->Repetitions(reps)->ReportAggregatesOnly(true);
-  }
-  // Repetitions in random order: whatever else the machine does slows every run alike.
-  std::string interleave = "--benchmark_enable_random_interleaving=true";
-  if (std::none_of(args.begin(), args.end(), [](const char* a) { return std::strstr(a, "random_interleaving"); }))
-    args.insert(args.begin() + 1, interleave.data());
-  int argn = int(args.size());
-  benchmark::Initialize(&argn, args.data());
+  for (auto* b : graspflow::bench::register_each(all, reps, g_current)) b->UseManualTime();
+  graspflow::bench::initialize_interleaved(args);
   benchmark::RunSpecifiedBenchmarks();
   print_table();
   std::fflush(stdout);

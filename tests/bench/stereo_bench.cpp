@@ -37,6 +37,7 @@
 #include "graspflow/runtime.hpp"
 #include "graspflow/types/detections.hpp"
 #include "graspflow/types/grasp_targets.hpp"
+#include "bench_run.hpp"
 #include "bench_stats.hpp"
 #include "graspflow/types/image.hpp"
 #include "graspflow/types/object_poses.hpp"
@@ -479,26 +480,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   const int reps = g_quick ? 1 : 5;
-  const std::vector<std::pair<const char*, void (*)(benchmark::State&)>> all = {
+  const graspflow::bench::BenchmarkList all = {
       {"BM_Stereo_PlainLoop", BM_Stereo_PlainLoop},
       {"BM_Stereo_PlainLoop_OpenCV2", BM_Stereo_PlainLoop_OpenCV2},
       {"BM_Stereo_Graph1", BM_Stereo_Graph1},
       {"BM_Stereo_Graph2", BM_Stereo_Graph2},
       {"BM_Stereo_ParallelCapacity", BM_Stereo_ParallelCapacity}};
-  for (const auto& [name, fn] : all) {
-    auto* b = benchmark::RegisterBenchmark(name, [name = std::string(name), fn = fn](benchmark::State& s) {
-      g_current = name;
-      fn(s);
-    });
-    b->Unit(benchmark::kMillisecond)->Iterations(1)->UseManualTime();
-    if (reps > 1) b->Repetitions(reps)->ReportAggregatesOnly(true);
-  }
-  // Repetitions in random order: whatever else the machine does slows loop and graph alike.
-  std::string interleave = "--benchmark_enable_random_interleaving=true";
-  if (std::none_of(args.begin(), args.end(), [](const char* a) { return std::strstr(a, "random_interleaving"); }))
-    args.insert(args.begin() + 1, interleave.data());
-  int n = int(args.size());
-  benchmark::Initialize(&n, args.data());
+  for (auto* b : graspflow::bench::register_each(all, reps, g_current)) b->UseManualTime();
+  graspflow::bench::initialize_interleaved(args);
   benchmark::RunSpecifiedBenchmarks();
   print_table();
   benchmark::Shutdown();
