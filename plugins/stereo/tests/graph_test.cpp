@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 
+#include "graph_run.hpp"
 #include "graspflow/runtime.hpp"
 #include "graspflow/types/ground_truth.hpp"
 #include "graspflow/types/object_poses.hpp"
@@ -17,28 +18,14 @@ namespace {
 
 gf::RunResult run_cell(const std::vector<std::string>& sets, std::int64_t frames,
                        std::map<std::string, std::function<void(const gf::Packet&)>> observe = {}) {
-  gf::PluginRegistry reg;
-  std::vector<std::string> errors;
-  reg.load_directories({GRASPFLOW_PLUGIN_DIR}, errors);
-  EXPECT_TRUE(errors.empty()) << errors.front();
-  gf::LoadOptions lo;
-  lo.overrides = sets;
-  lo.overrides.push_back("triclops.fps=1");
-  const auto g = gf::load_graph_file(std::string(GRASPFLOW_SOURCE_DIR) + "/graphs/stereo_rt100.yaml", reg, lo);
-  if (!g.ok()) {
-    ADD_FAILURE() << g.diagnostics.front().str();
-    return {};
-  }
-  gf::RunOptions ro;
-  ro.frames = frames;
-  ro.observe = std::move(observe);
-  ro.on_log = [](const std::string&, gf::LogLevel, const std::string&) {};
-  return gf::run_graph(*g.model, ro);
+  std::vector<std::string> overrides = sets;
+  overrides.push_back("triclops.fps=1");
+  return gf::testing::run_graph_file(std::string(GRASPFLOW_SOURCE_DIR) + "/graphs/stereo_rt100.yaml", GRASPFLOW_PLUGIN_DIR,
+                                     overrides, frames, std::move(observe));
 }
 
 double metric(const gf::RunResult& r, const std::string& name, double fallback = -1) {
-  const auto it = r.report.metrics.find(name);
-  return it == r.report.metrics.end() || it->second.count == 0 ? fallback : it->second.mean;
+  return gf::testing::metric_mean(r, name, fallback);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // (path_start: 20 s, the end of its loop), so a run takes a few seconds of simulated time.
 #include <gtest/gtest.h>
 
+#include "graph_run.hpp"
 #include "graspflow/runtime.hpp"
 
 namespace gf = graspflow;
@@ -29,27 +30,14 @@ constexpr bool kSanitized = false;
 #endif
 
 gf::RunResult run_cell(const std::vector<std::string>& sets, std::int64_t frames) {
-  gf::PluginRegistry reg;
-  std::vector<std::string> errors;
-  reg.load_directories({GRASPFLOW_PLUGIN_DIR}, errors);
-  EXPECT_TRUE(errors.empty()) << errors.front();
-  gf::LoadOptions lo;
-  lo.overrides = sets;
-  lo.overrides.push_back("path_start=20");
-  const auto g = gf::load_graph_file(std::string(GRASPFLOW_SOURCE_DIR) + "/graphs/handover_tof_wam.yaml", reg, lo);
-  if (!g.ok()) {
-    ADD_FAILURE() << g.diagnostics.front().str();
-    return {};
-  }
-  gf::RunOptions ro;
-  ro.frames = frames;
-  ro.on_log = [](const std::string&, gf::LogLevel, const std::string&) {};
-  return gf::run_graph(*g.model, ro);
+  std::vector<std::string> overrides = sets;
+  overrides.push_back("path_start=20");
+  return gf::testing::run_graph_file(std::string(GRASPFLOW_SOURCE_DIR) + "/graphs/handover_tof_wam.yaml", GRASPFLOW_PLUGIN_DIR,
+                                     overrides, frames);
 }
 
 double metric(const gf::RunResult& r, const std::string& name, double fallback = -1) {
-  const auto it = r.report.metrics.find(name);
-  return it == r.report.metrics.end() || it->second.count == 0 ? fallback : it->second.mean;
+  return gf::testing::metric_mean(r, name, fallback);
 }
 
 }  // namespace
