@@ -61,7 +61,7 @@ class PoseError : public Node {
     const auto& poses = ctx.in<ObjectPoses>("objects");
     const auto& gt = ctx.in<GroundTruth>("ground_truth");
     track_lift(gt);
-    const std::map<std::string, double> speed = speeds(gt, ctx.timestamp());
+    const std::map<std::string, double> speed = split_speed_ > 0 ? speeds(gt, ctx.timestamp()) : std::map<std::string, double>{};
     if (!at_rest(gt) || (until_lifted_ && lifted())) return;
     bool detected = false;
     if (!poses.objects.empty()) {

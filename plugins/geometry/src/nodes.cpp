@@ -128,22 +128,25 @@ class PixelToWorld : public gf::Node {
       if (from_votes_) {
         std::vector<geo::FeatureDepth> features;
         for (const auto& v : o.votes)
-          if (v.feature.x >= 0 && v.feature.y >= 0 && std::isfinite(v.relative_depth))
-            features.push_back({v.feature, v.relative_depth});
-        if (static_cast<int>(features.size()) >= min_votes_)
-          vote_depth = geo::centre_depth_from_features(d.depth, features, window_, min_votes_);
+          if (v.feature.x >= 0 && v.feature.y >= 0) features.push_back({v.feature, v.relative_depth});
+        vote_depth = geo::centre_depth_from_features(d.depth, features, window_, min_votes_);
       }
-      auto s = geo::window_median_depth(d.depth, o.pixel, window_);
-      if (vote_depth) s = geo::DepthSample{*vote_depth, min_valid_, min_valid_};
-      if (!s || s->valid < min_valid_) {
-        ++no_depth;
-        warn(ctx, "object '" + o.id + "' at pixel (" + fmt(o.pixel.x, 1) + ", " + fmt(o.pixel.y, 1) + "): " +
-                      std::to_string(s ? s->valid : 0) + " valid depths in the " + std::to_string(window_) + "x" +
-                      std::to_string(window_) + " window (need " + std::to_string(min_valid_) + "): no target");
-        continue;
+      double depth = 0;
+      if (vote_depth) {
+        depth = *vote_depth;
+      } else {
+        const auto s = geo::window_median_depth(d.depth, o.pixel, window_);
+        if (!s || s->valid < min_valid_) {
+          ++no_depth;
+          warn(ctx, "object '" + o.id + "' at pixel (" + fmt(o.pixel.x, 1) + ", " + fmt(o.pixel.y, 1) + "): " +
+                        std::to_string(s ? s->valid : 0) + " valid depths in the " + std::to_string(window_) + "x" +
+                        std::to_string(window_) + " window (need " + std::to_string(min_valid_) + "): no target");
+          continue;
+        }
+        depth = s->depth;
       }
       const Eigen::Vector3d size = o.size.isZero() ? default_size_ : o.size;
-      Eigen::Vector3d p_cam = K.unproject(o.pixel.x, o.pixel.y, s->depth);
+      Eigen::Vector3d p_cam = K.unproject(o.pixel.x, o.pixel.y, depth);
       if (half_depth_) p_cam.z() += 0.5 * size.z();
       const Eigen::Vector3d centre = *T * p_cam;
       const double yaw = geo::image_angle_to_yaw(o.angle_deg, *T);
@@ -152,7 +155,7 @@ class PixelToWorld : public gf::Node {
       m.size = size;
       m.pose = Eigen::Translation3d(centre) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
       out.objects.push_back(m);
-      ctx.record("pixel_to_world_depth_m", s->depth);
+      ctx.record("pixel_to_world_depth_m", depth);
       ctx.record("pixel_to_world_from_votes", vote_depth ? 1.0 : 0.0);
       if (auto g = geo::top_grasp(o.id, centre, yaw, size, o.confidence, grasp_)) targets.targets.push_back(*g);
       else warn(ctx, "object '" + o.id + "' is wider than max_width " + fmt(grasp_.max_width, 3) + " m: no grasp target");

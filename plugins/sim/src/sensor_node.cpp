@@ -87,6 +87,7 @@ void SensorNode::start_sensor(NodeContext& ctx, int render_w, int render_h) {
   width_ = int(p.get<std::int64_t>("width"));
   height_ = int(p.get<std::int64_t>("height"));
   period_ns_ = std::llround(1e9 / p.get<double>("fps"));
+  live_ = p.get<bool>("live");
   frame_id_ = p.get<std::string>("frame_id");
   masks_ = p.get<bool>("masks");
   visibility_ = masks_ && p.get<bool>("visibility");
@@ -119,7 +120,7 @@ bool SensorNode::begin_frame(NodeContext& ctx) {
     return false;
   }
   std::int64_t t = ctx.invocation() * period_ns_;
-  if (ctx.params().get<bool>("live")) {
+  if (live_) {
     const auto now = static_cast<std::int64_t>(std::ceil(world_->time() * 1e9 / double(period_ns_) - 1e-6)) * period_ns_;
     t = last_ns_ < 0 ? std::max<std::int64_t>(0, now) : std::max(last_ns_ + period_ns_, now);
   }

@@ -69,6 +69,7 @@ class SensorNode : public Node {
   double fovy_deg_ = 45;
   int width_ = 0, height_ = 0;
   std::int64_t period_ns_ = 0;
+  bool live_ = false;
   std::int64_t last_ns_ = -1;  // the previous frame's stamp (live cameras), before the first: none
   std::string frame_id_;
   bool masks_ = true, visibility_ = true;
