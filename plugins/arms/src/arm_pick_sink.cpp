@@ -78,6 +78,10 @@ class ArmPickSink : public gf::Node {
                                       " s old (max_age " + std::to_string(p.get<double>("max_age")) + " s): ignored");
     } else if (targets.targets.empty()) {
       ctx.log(gf::LogLevel::Debug, "no targets");
+      // A strategy waiting for something to be seen may give up (station_pick's station_timeout).
+      const arms::PickResult r = strategy_->on_idle(*cell_, ts);
+      stream_now_ += static_cast<gf::Timestamp>(r.motion_time * 1e9);
+      if (r.status != arms::PickResult::Status::Ignored) report(ctx, "no target", r);
     } else if (!targets.frame_id.empty() && !base.empty() && targets.frame_id != base) {
       reject(ctx, "targets are in frame '" + targets.frame_id + "', this arm takes '" + base + "'; nothing was sent");
     } else {
@@ -91,24 +95,7 @@ class ArmPickSink : public gf::Node {
       }
       const arms::PickResult r = strategy_->on_target(*cell_, {t.pose, t.approach, t.width, t.object_id, ts});
       stream_now_ += static_cast<gf::Timestamp>(r.motion_time * 1e9);
-      using S = arms::PickResult::Status;
-      if (r.status == S::Rejected) {
-        reject(ctx, "target '" + t.object_id + "': " + r.message);
-      } else if (r.status == S::Ignored) {
-        ctx.record("arm_stale", 1);
-        ctx.log(gf::LogLevel::Debug, "target '" + t.object_id + "': " + r.message);
-      } else if (r.status == S::Stopped) {
-        ctx.log(gf::LogLevel::Warn, "target '" + t.object_id + "': " + r.message);
-      } else {
-        if (r.motion_time > 0) ctx.record("arm_motion_s", r.motion_time);
-        if (r.status == S::Running) ctx.log(gf::LogLevel::Debug, "target '" + t.object_id + "': " + r.message);
-        if (r.status == S::Done) {
-          ++grasps_;
-          ctx.record("grasp_attempts", 1);
-          ctx.record("grasp_holding", r.holding ? 1 : 0);
-          ctx.log(gf::LogLevel::Info, "target '" + t.object_id + "': " + r.message);
-        }
-      }
+      report(ctx, "target '" + t.object_id + "'", r);
     }
     emit_state(ctx);
   }
@@ -120,6 +107,26 @@ class ArmPickSink : public gf::Node {
   }
 
  private:
+  void report(gf::NodeContext& ctx, const std::string& what, const arms::PickResult& r) {
+    using S = arms::PickResult::Status;
+    if (r.status == S::Rejected) {
+      reject(ctx, what + ": " + r.message);
+    } else if (r.status == S::Ignored) {
+      ctx.record("arm_stale", 1);
+      ctx.log(gf::LogLevel::Debug, what + ": " + r.message);
+    } else if (r.status == S::Stopped) {
+      ctx.log(gf::LogLevel::Warn, what + ": " + r.message);
+    } else {
+      if (r.motion_time > 0) ctx.record("arm_motion_s", r.motion_time);
+      if (r.status == S::Running) ctx.log(gf::LogLevel::Debug, what + ": " + r.message);
+      if (r.status == S::Done) {
+        ++grasps_;
+        ctx.record("grasp_attempts", 1);
+        ctx.record("grasp_holding", r.holding ? 1 : 0);
+        ctx.log(gf::LogLevel::Info, what + ": " + r.message);
+      }
+    }
+  }
   void reject(gf::NodeContext& ctx, const std::string& why) {
     ctx.record("arm_rejected", 1);
     ctx.log(gf::LogLevel::Warn, why);

@@ -63,6 +63,16 @@ class PickStrategy {
   virtual void prepare(PickCell& cell) = 0;
   // One target. Throws BackendError on a robot or link failure (the backend has stopped).
   virtual PickResult on_target(PickCell& cell, const PickTarget& target) = 0;
+  // A frame without a target (stamp_ns: its acquisition time in the arm's clock, nullopt when
+  // unknown): a strategy that waits for something to be seen may give up here. The default does
+  // nothing (Ignored).
+  virtual PickResult on_idle(PickCell& cell, std::optional<std::int64_t> stamp_ns) {
+    (void)cell;
+    (void)stamp_ns;
+    PickResult r;
+    r.status = PickResult::Status::Ignored;
+    return r;
+  }
 };
 
 }  // namespace graspflow::arms

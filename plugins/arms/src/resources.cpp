@@ -422,6 +422,25 @@ Contract StationPickResource::describe() {
       .range(-0.2, 0.2);
   c.param<double>("open_width", 0.04, "m opened before each pick and at each release (wider for a wider target)").range(0, 1);
   c.param<double>("grasp_width", 0.0, "m commanded to close (the fingers stop on the part)").range(0, 1);
+  c.param<double>("held_width_tolerance", 0.0,
+                  "m: closed wider than the target's width by more than this, the gripper holds something else (two "
+                  "parts side by side): they are dropped back into the bin from bin_drop_height; 0: not checked")
+      .range(0, 0.2);
+  c.param<std::vector<std::string>>("flat_labels", std::vector<std::string>{},
+                                    "labels laid down flat in a tray lane from the station instead of stood in the "
+                                    "pattern (the target's object_id without its _N)");
+  c.param<std::vector<double>>("tray_origin", std::vector<double>{0.55, 0.35, 0.02},
+                               "lane 0's centre on the tray's surface, m in the arm's base frame")
+      .size(3);
+  c.param<double>("tray_pitch", 0.05, "m between the tray's lanes, along base y").range(0.001, 1);
+  c.param<int>("tray_lanes", 3, "lanes of the tray").range(1, 100);
+  c.param<double>("tray_head_yaw_deg", 0.0, "direction (deg about base z) a part's head points in its lane").range(-360, 360);
+  c.param<double>("station_timeout", 0.0,
+                  "s at the station shot pose without a target before the part there is given up: taken where it was "
+                  "released and dropped back into the bin; 0: wait for ever")
+      .range(0, 3600);
+  c.param<double>("bin_drop_height", 0.15, "m (base z) under the bin shot's TCP where a given-up part (or two taken together) is dropped")
+      .range(-2, 2);
   c.param<double>("gripper_speed", 0.1, "m/s (the RG6 has no speed register: checked, not sent)").range(0.001, 1);
   c.param<double>("gripper_force", 40.0, "N").range(1, 500);
   c.param<double>("step", 0.01, "m between Cartesian waypoints").range(0.001, 0.1);
@@ -463,6 +482,14 @@ std::shared_ptr<PickStrategy> StationPickResource::create(ResourceContext& ctx) 
   cfg.place_grasp_offset = p.get<double>("place_grasp_offset");
   cfg.open_width = p.get<double>("open_width");
   cfg.grasp_width = p.get<double>("grasp_width");
+  cfg.held_width_tolerance = p.get<double>("held_width_tolerance");
+  cfg.station_timeout = p.get<double>("station_timeout");
+  cfg.flat_labels = p.get<std::vector<std::string>>("flat_labels");
+  cfg.tray_origin = vec3("tray_origin");
+  cfg.tray_pitch = p.get<double>("tray_pitch");
+  cfg.tray_lanes = p.get<int>("tray_lanes");
+  cfg.tray_head_yaw = p.get<double>("tray_head_yaw_deg") * M_PI / 180;
+  cfg.bin_drop_height = p.get<double>("bin_drop_height");
   cfg.gripper_speed = p.get<double>("gripper_speed");
   cfg.gripper_force = p.get<double>("gripper_force");
   cfg.path.step = p.get<double>("step");

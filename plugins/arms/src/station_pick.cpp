@@ -68,6 +68,18 @@ Eigen::Vector3d StationPick::down_side() const {
   return -Eigen::Vector3d(std::cos(cfg_.place_yaw), std::sin(cfg_.place_yaw), 0);
 }
 
+Eigen::Vector3d StationPick::lane_position(int k) const {
+  return cfg_.tray_origin + Eigen::Vector3d(0, k * cfg_.tray_pitch, 0);
+}
+
+bool StationPick::is_flat(const std::string& object_id) const {
+  const std::size_t cut = object_id.find_last_of('_');
+  const bool indexed = cut != std::string::npos && cut + 1 < object_id.size() &&
+                       object_id.find_first_not_of("0123456789", cut + 1) == std::string::npos;
+  const std::string label = indexed ? object_id.substr(0, cut) : object_id;
+  return std::find(cfg_.flat_labels.begin(), cfg_.flat_labels.end(), label) != cfg_.flat_labels.end();
+}
+
 Eigen::Vector3d StationPick::slot_position(int k) const {
   return cfg_.pattern_origin +
          Eigen::Vector3d((k % cfg_.cols) * cfg_.pitch_x, (k / cfg_.cols) * cfg_.pitch_y, cfg_.place_height);
@@ -170,8 +182,25 @@ void StationPick::prepare(PickCell& cell) {
     reachable(arm, place_pose(k), slot_over_q_[k], what);
     seed = slot_over_q_[k];
   }
+  if (!cfg_.flat_labels.empty()) {
+    if (cfg_.mode != StationPickConfig::Mode::Station)
+      throw std::invalid_argument("station_pick: 'flat_labels' need mode station (they are laid down from the station)");
+    if (cfg_.tray_lanes < 1) throw std::invalid_argument("station_pick: 'tray_lanes' must be at least 1");
+    lane_over_q_.assign(cfg_.tray_lanes, JointVector());
+    JointVector from = station_shot_q_;
+    for (int k = 0; k < cfg_.tray_lanes; ++k) {
+      const std::string what = "lane " + std::to_string(k) + " of the tray ('tray_origin', 'tray_pitch', 'tray_head_yaw_deg')";
+      const Eigen::Isometry3d at = tool_pose(lane_position(k) + 0.01 * Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ(),
+                                             {std::cos(cfg_.tray_head_yaw), std::sin(cfg_.tray_head_yaw), 0});
+      lane_over_q_[k] = reachable(arm, raised(at, cfg_.approach_height * Eigen::Vector3d::UnitZ()), from,
+                                  what + " + 'approach_height'");
+      reachable(arm, at, lane_over_q_[k], what);
+      from = lane_over_q_[k];
+    }
+  }
   phase_ = Phase::Start;
   slot_ = cfg_.first_slot;
+  lane_ = 0;
   motion_end_.reset();
   prepared_ = true;
 }
@@ -222,7 +251,9 @@ PickResult StationPick::on_target(PickCell& cell, const PickTarget& target) {
     out.message = s.str();
     return out;
   }
-  if (phase_ != Phase::Start && slot_ >= slot_count())
+  if (phase_ == Phase::Station && is_flat(target.object_id) && lane_ >= cfg_.tray_lanes)
+    return reject("the tray is full: all " + std::to_string(cfg_.tray_lanes) + " lanes are taken");
+  if (phase_ != Phase::Start && slot_ >= slot_count() && !(phase_ == Phase::Station && is_flat(target.object_id)))
     return reject("the pattern is full: all " + std::to_string(slot_count()) + " slots (" + std::to_string(cfg_.rows) +
                   " x " + std::to_string(cfg_.cols) + ") are taken");
 
@@ -238,11 +269,160 @@ PickResult StationPick::on_target(PickCell& cell, const PickTarget& target) {
     case Phase::SecondShot:
       return pick_and_carry(cell, target, Source::Bin, station);
     case Phase::Station:
+      if (is_flat(target.object_id)) return pick_to_tray(cell, target);
       return pick_and_carry(cell, target, Source::Station, false);
     case Phase::Interrupted:
       break;
   }
   return reject("no phase");
+}
+
+// Over the bin, bin_drop_height (base z) under the bin shot's TCP, the tool as at the bin shot.
+JointVector StationPick::drop_joints(const ArmBackend& arm) const {
+  Eigen::Isometry3d drop = arm.model().fk(bin_shot_q_);
+  drop.translation().z() = cfg_.bin_drop_height;
+  const IkResult over_bin = arm.ik().nearest(drop, bin_shot_q_);
+  if (!over_bin.ok)
+    throw GuardError("the drop pose over the bin at " + xyz(drop.translation()) +
+                     " ('bin_drop_height') is not reachable: " + over_bin.error);
+  return over_bin.q;
+}
+
+PickResult StationPick::on_idle(PickCell& cell, std::optional<std::int64_t> stamp_ns) {
+  PickResult out;
+  out.status = PickResult::Status::Ignored;
+  if (!prepared_ || phase_ != Phase::Station || !(cfg_.station_timeout > 0) || !stamp_ns || !motion_end_) return out;
+  const double waited = (*stamp_ns - *motion_end_) * 1e-9;
+  if (waited < cfg_.station_timeout) return out;
+  return clear_station(cell);
+}
+
+// No target of the part on the station (it is not seen, or seen without an axis): the part is
+// taken blind where it was released (it lies within a millimetre or two of it), carried over the
+// bin and dropped there; it comes out of the bin again later, lying another way.
+PickResult StationPick::clear_station(PickCell& cell) {
+  ArmBackend& arm = cell.arm;
+  const GripperLimits& gl = cell.gripper.limits();
+  const double waited = motion_end_ ? (arm.now_ns().value_or(*motion_end_) - *motion_end_) * 1e-9 : 0;
+  PickResult out;
+  StepPlanner plan(arm, arm.joint_state().q, cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
+  try {
+    const GripperCommand open{cfg_.open_width, cfg_.gripper_speed, cfg_.gripper_force};
+    plan.move_to("to_station", station_over_q_);
+    plan.grip("open", open, gl);
+    const CartesianPath down = plan_cartesian(arm.ik(), plan.state(), station_release_pose(), cfg_.path);
+    if (!down.complete()) throw GuardError("the station's release pose is not reachable in a straight line: " + down.error);
+    plan.move_along("descend", down.q);
+    plan.grip("close", {std::max(gl.min_width, cfg_.grasp_width), cfg_.gripper_speed, cfg_.gripper_force}, gl);
+    plan.move_along("lift", reversed(down.q));
+    JointVector q = drop_joints(arm);
+    unwrap_near(arm.model(), plan.state(), q);
+    plan.move_to("to_bin", q);
+    plan.grip("drop", open, gl);
+    plan.move_to("to_bin_shot", bin_shot_q_);
+  } catch (const GuardError& e) {
+    out.status = PickResult::Status::Rejected;
+    out.message = "could not clear the station: " + std::string(e.what()) + "; nothing was sent";
+    return out;
+  }
+  StepRunner run(cell, out, cfg_.motion_timeout, cfg_.gripper_timeout);
+  phase_ = Phase::Interrupted;
+  const bool done = run_steps(cell, run, plan.steps(), 0, plan.steps().size());
+  out.motion_time = run.executed_motion_time();
+  if (!done) return out;
+  phase_ = Phase::Bin;
+  out.status = PickResult::Status::Done;
+  std::ostringstream s;
+  s.precision(3);
+  s << "no target of the part on the station for " << waited
+    << " s (station_timeout): taken where it was released and dropped back into the bin; back at the bin shot pose";
+  out.message = s.str();
+  return out;
+}
+
+// A part of flat_labels on the station: picked at its axis, laid down in the next lane with its
+// head (the target's +x) towards tray_head_yaw, at the height it was held at.
+PickResult StationPick::pick_to_tray(PickCell& cell, const PickTarget& target) {
+  ArmBackend& arm = cell.arm;
+  GripperBackend& hand = cell.gripper;
+  const GripperLimits& gl = hand.limits();
+  const int lane = lane_;
+  PickResult out;
+  StepPlanner plan(arm, arm.joint_state().q, cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
+  std::optional<StepPlanner> miss, lay;
+  try {
+    const Eigen::Vector3d z = target.approach.normalized();
+    Eigen::Vector3d head = target.pose.linear().col(0);
+    head -= head.dot(z) * z;
+    if (head.norm() < 1e-6) throw GuardError("the target's x axis (the part's axis) lies along its approach");
+    head.normalize();
+    const Eigen::Vector3d at = target.pose.translation() + cfg_.grasp_depth_offset * z;
+    const Eigen::Isometry3d grasp = tool_pose(at, z, head);
+    const double held = std::max(0.0, at.z() - cfg_.station_place.z());
+    const Eigen::Isometry3d put = tool_pose(lane_position(lane) + (held + 0.001) * Eigen::Vector3d::UnitZ(),
+                                            -Eigen::Vector3d::UnitZ(),
+                                            {std::cos(cfg_.tray_head_yaw), std::sin(cfg_.tray_head_yaw), 0});
+    arm.guard().check_pose(grasp, "grasp pose");
+    auto line = [&](StepPlanner& p, const std::string& name, const Eigen::Isometry3d& goal) {
+      const CartesianPath c = plan_cartesian(arm.ik(), p.state(), goal, cfg_.path);
+      if (!c.complete()) throw GuardError("'" + name + "' to " + xyz(goal.translation()) + " not reachable in a straight line: " + c.error);
+      p.move_along(name, c.q);
+      return c.q;
+    };
+    const IkResult over = arm.ik().nearest(raised(grasp, -cfg_.approach_height * z), plan.state());
+    if (!over.ok) throw GuardError("pre-grasp pose not reachable: " + over.error);
+    const double open = std::min(gl.max_width, std::max(cfg_.open_width, target.width + cfg_.open_margin));
+    const GripperCommand open_cmd{open, cfg_.gripper_speed, cfg_.gripper_force};
+    plan.move_to("to_pick", over.q);
+    plan.grip("open", open_cmd, gl);
+    const std::vector<JointVector> descend = line(plan, "descend", grasp);
+    plan.grip("close", {std::max(gl.min_width, cfg_.grasp_width), cfg_.gripper_speed, cfg_.gripper_force}, gl);
+    plan.move_along("lift", reversed(descend));
+    miss.emplace(arm, plan.state(), cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
+    miss->move_to("to_station_shot", station_shot_q_);
+    lay.emplace(arm, plan.state(), cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
+    JointVector over_lane = lane_over_q_.at(lane);
+    unwrap_near(arm.model(), lay->state(), over_lane);
+    // The lane pose fixed in prepare() has the tool x along tray_head_yaw: the part's head with it.
+    lay->move_to("to_tray", over_lane);
+    const std::vector<JointVector> lower = line(*lay, "lower", put);
+    lay->grip("release", open_cmd, gl);
+    lay->move_along("rise", reversed(lower));
+    lay->move_to("to_bin_shot", bin_shot_q_);
+  } catch (const GuardError& e) {
+    out.message = std::string("target rejected: ") + e.what() + "; nothing was sent";
+    return out;
+  }
+  StepRunner run(cell, out, cfg_.motion_timeout, cfg_.gripper_timeout);
+  phase_ = Phase::Interrupted;
+  const std::size_t lift = plan.steps().size() - 1;
+  auto finish = [&](PickResult::Status status, Phase phase, const std::string& message) {
+    out.motion_time = run.executed_motion_time();
+    out.status = status;
+    phase_ = phase;
+    out.message = message;
+    return out;
+  };
+  if (!run_steps(cell, run, plan.steps(), 0, lift)) return finish(out.status, Phase::Interrupted, out.message);
+  const bool held = hand.status().holding();
+  if (!run_steps(cell, run, plan.steps(), lift, lift + 1)) return finish(out.status, Phase::Interrupted, out.message);
+  if (!held) {
+    if (!run_steps(cell, run, miss->steps(), 0, miss->steps().size()))
+      return finish(out.status, Phase::Interrupted, out.message);
+    return finish(PickResult::Status::Running, Phase::Station,
+                  "missed the part on the station (the gripper closed on nothing): back at the station shot pose, "
+                  "waiting for its re-detection");
+  }
+  const std::size_t lowered = 2;  // to_tray, lower
+  if (!run_steps(cell, run, lay->steps(), 0, lowered)) return finish(out.status, Phase::Interrupted, out.message);
+  out.holding = hand.status().holding();
+  if (!run_steps(cell, run, lay->steps(), lowered, lay->steps().size()))
+    return finish(out.status, Phase::Interrupted, out.message);
+  const std::string where = "lane " + std::to_string(lane) + " of the tray";
+  if (!out.holding)
+    return finish(PickResult::Status::Done, Phase::Bin, "lost the part before " + where + ", which stays free");
+  ++lane_;
+  return finish(PickResult::Status::Done, Phase::Bin, "laid down in " + where + ", head towards the tray's head side; back at the bin shot pose");
 }
 
 // Runs steps [from, to) of a planned sequence and notes when the arm stopped moving.
@@ -315,7 +495,7 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
   const int slot = slot_;
   bool turn = false;
   StepPlanner grab(arm, arm.joint_state().q, cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
-  std::optional<StepPlanner> carry, release, onward, lost, miss;
+  std::optional<StepPlanner> carry, release, onward, lost, miss, put_back;
   try {
     // The grasp: the tool z along the approach, closing (tool y) across the part's axis (the
     // target's x), the x on the down_side() half: the placing tilt turns the tool's +x end down.
@@ -366,6 +546,14 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
     // Nothing in the fingers: back to the shot pose it was seen from.
     miss.emplace(arm, grab.state(), cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
     miss->move_to(source_shot, back_to_source);
+    // Wider than the part: after the lift, dropped over the bin from bin_drop_height (put back
+    // where they were, two parts side by side would be taken together again and again).
+    put_back.emplace(arm, grab.state(), cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
+    JointVector over_bin = drop_joints(arm);
+    unwrap_near(arm.model(), put_back->state(), over_bin);
+    put_back->move_to("to_bin", over_bin);
+    put_back->grip("drop", open_cmd, gl);
+    put_back->move_to("to_bin_shot", bin_shot_q_);
 
     const Eigen::Isometry3d put = to_station ? station_release_pose() : place_pose(slot);
     carry.emplace(arm, grab.state(), cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
@@ -408,8 +596,18 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
   };
   const std::size_t lift = grab.steps().size() - 1;
   if (!sequence(grab, 0, lift)) return stopped();  // up to the close
-  const bool held = hand.status().holding();
+  const GripperStatus closed = hand.status();
+  const bool held = closed.holding();
   if (!sequence(grab, lift, lift + 1)) return stopped();
+  if (held && cfg_.held_width_tolerance > 0 && closed.width > target.width + cfg_.held_width_tolerance) {
+    if (!all(*put_back)) return stopped();
+    std::ostringstream s;
+    s.precision(3);
+    s << "not picked: the gripper closed at " << closed.width * 1000 << " mm, the part is " << target.width * 1000
+      << " mm wide (two parts, or held across): dropped back into the bin; back at the bin shot pose";
+    out.holding = false;
+    return finish(PickResult::Status::Done, Phase::Bin, s.str());
+  }
   if (!held) {
     if (!all(*miss)) return stopped();
     if (from == Source::Station)

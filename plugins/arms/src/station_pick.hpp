@@ -15,6 +15,12 @@
 //            (mode one_shot: pick, place in the next slot, back to the bin shot     -> Done)
 //   Station  the part on the station: pick (turned if its head is below), place in
 //            the next slot, back to the bin shot pose                               -> Done
+//            (a part of flat_labels: laid down in the next lane of the tray instead)
+//            no target for station_timeout s (on_idle): the part taken where it was
+//            released, dropped back into the bin, back to the bin shot pose        -> Done
+//
+// A grasp that closes on nothing goes back to the shot pose it was seen from; one that closes
+// wider than the part (held_width_tolerance) drops what it holds back into the bin from above.
 //
 // Each call plans its whole sequence (every motion through the guard, from the state the previous
 // one leaves; the branches for a missed or lost part too) before the first motion: a target it
@@ -64,6 +70,24 @@ struct StationPickConfig {
   double grasp_depth_offset = 0;        // m beyond the target along the approach
   double place_grasp_offset = 0;        // m from the picking point towards the tail, picks for the pattern
   double open_width = 0.04, grasp_width = 0.0, open_margin = 0.01;  // m
+  // After closing, a width more than this above the target's width is not the part that was
+  // seen (two parts side by side, or one held across): it is dropped back into the bin from
+  // bin_drop_height, and the next frame decides again. 0: not checked.
+  double held_width_tolerance = 0.0;  // m
+  // Parts laid down flat instead of stood in the pattern (a lighter, a pen: no socket takes them):
+  // by label (the target's object_id without its "_N"). From the station they go to the next lane
+  // of a tray, lying with the head towards tray_head_yaw (about base z), released at the height
+  // they were held at on the station (+ 1 mm).
+  std::vector<std::string> flat_labels;
+  Eigen::Vector3d tray_origin{0.55, 0.35, 0.02};  // lane 0's centre on the tray's surface, base frame
+  double tray_pitch = 0.05;                       // m between lanes along base y
+  int tray_lanes = 3;
+  double tray_head_yaw = 0;                       // rad
+  // Seconds (arm clock) at the station shot pose without a target before the strategy gives up on
+  // the part there: it takes it where it released it and drops it back into the bin from
+  // bin_drop_height (m, base z) under the bin shot's TCP. 0: waits for ever.
+  double station_timeout = 0.0;
+  double bin_drop_height = 0.15;
   double gripper_speed = 0.1, gripper_force = 40;                   // m/s, N
   double speed_scale = 0.25, acceleration_scale = 0.25;
   double period = 0.008;
@@ -81,10 +105,16 @@ class StationPick : public PickStrategy {
   // (std::invalid_argument naming the parameter); starts the cycle over (Start, first_slot).
   void prepare(PickCell& cell) override;
   PickResult on_target(PickCell& cell, const PickTarget& target) override;
+  // At the station shot pose, station_timeout after the part was set down there: clears the station.
+  PickResult on_idle(PickCell& cell, std::optional<std::int64_t> stamp_ns) override;
 
   const StationPickConfig& config() const { return cfg_; }
   Phase phase() const { return phase_; }
   int next_slot() const { return slot_; }
+  int next_lane() const { return lane_; }
+  // Where lane k's centre is (on the tray's surface).
+  Eigen::Vector3d lane_position(int k) const;
+  bool is_flat(const std::string& object_id) const;
   int slot_count() const { return cfg_.rows * cfg_.cols; }
   // Where slot k's release TCP is (on the pattern's surface + place_height), and its tool pose.
   Eigen::Vector3d slot_position(int k) const;
@@ -98,7 +128,10 @@ class StationPick : public PickStrategy {
   enum class Source { Bin, Station };
   PickResult move_to_bin_shot(PickCell& cell);
   PickResult move_to_second_shot(PickCell& cell);
+  PickResult clear_station(PickCell& cell);
+  JointVector drop_joints(const ArmBackend& arm) const;
   PickResult pick_and_carry(PickCell& cell, const PickTarget& target, Source from, bool to_station);
+  PickResult pick_to_tray(PickCell& cell, const PickTarget& target);
   bool run_steps(PickCell& cell, StepRunner& run, const std::vector<PickStep>& steps, std::size_t from, std::size_t to);
   Eigen::Isometry3d station_release_pose() const;
   JointVector resolve_shot(const ArmBackend& arm, const JointVector& joints, const std::vector<double>& tcp,
@@ -108,9 +141,11 @@ class StationPick : public PickStrategy {
   bool prepared_ = false;
   Phase phase_ = Phase::Start;
   int slot_ = 0;
+  int lane_ = 0;
   JointVector bin_shot_q_, station_shot_q_;
   JointVector station_over_q_;              // over the station's release pose
   std::vector<JointVector> slot_over_q_;    // over each slot's release pose
+  std::vector<JointVector> lane_over_q_;    // over each tray lane
   std::optional<std::int64_t> motion_end_;  // arm clock at the end of the last motion
 };
 

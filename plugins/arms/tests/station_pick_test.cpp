@@ -85,7 +85,9 @@ const Steps kToStation = {"to_pick",    "open",  "descend", "close", "lift",
 const Steps kToSlot = {"to_pick", "open",  "descend", "close", "lift",
                        "to_slot", "lower", "release", "rise",  "to_bin_shot"};
 
-bool is_gripper_step(const std::string& s) { return s == "open" || s == "close" || s == "release"; }
+bool is_gripper_step(const std::string& s) {
+  return s == "open" || s == "close" || s == "release" || s == "drop";
+}
 
 // The TCP at the end of each arm motion of a call, by step name (the arm's trajectories since `from`).
 std::map<std::string, Eigen::Isometry3d> motion_ends(BinpickCell& c, const PickResult& r, std::size_t from) {
@@ -373,6 +375,76 @@ TEST(StationPick, AMissedPartSendsTheArmBackToWhereItWasSeenFrom) {
   EXPECT_EQ(st.steps.back(), "to_station_shot");
   EXPECT_EQ(s.phase(), StationPick::Phase::Station);
   EXPECT_EQ(s.next_slot(), 0);
+}
+
+// Two screws side by side: the jaws stop at twice the width. With held_width_tolerance the pair is
+// dropped back into the bin from 0.15 m (base z) and the next frame decides again; without it, the
+// pair goes to the station.
+TEST(StationPick, ClosingWiderThanThePartDropsItBackIntoTheBin) {
+  BinpickCell c;
+  c.hand.close_on(2 * kScrewWidth);
+  StationPickConfig cfg = test_config();
+  cfg.held_width_tolerance = 0.004;
+  StationPick s{cfg};
+  s.prepare(c.cell);
+  const PickResult bin = s.on_target(c.cell, screw(kInBin, 30, c.now()));
+  ASSERT_EQ(bin.status, PickResult::Status::Done) << bin.message;
+  EXPECT_FALSE(bin.holding);
+  EXPECT_EQ(bin.steps, (Steps{"to_pick", "open", "descend", "close", "lift", "to_bin", "drop", "to_bin_shot"}));
+  EXPECT_NE(bin.message.find("closed at 16 mm, the part is 8 mm wide"), std::string::npos) << bin.message;
+  EXPECT_EQ(s.phase(), StationPick::Phase::Bin);
+  EXPECT_LT((c.arm.joint_state().q - s.bin_shot_joints()).norm(), 1e-12);
+  const auto ends = motion_ends(c, bin, 0);
+  const Eigen::Vector3d shot = c.model.fk(s.bin_shot_joints()).translation();
+  expect_near(ends.at("to_bin").translation(), Eigen::Vector3d(shot.x(), shot.y(), 0.15), 1e-6, "drop over the bin");
+  ASSERT_GE(c.hand.commands().size(), 2u);
+  EXPECT_GT(c.hand.commands().back().width, 0.03);  // the drop opens
+  // Within the tolerance (a screw 3 mm wider than the target says): picked as before.
+  c.hand.close_on(kScrewWidth + 0.003);
+  EXPECT_EQ(s.on_target(c.cell, screw(kInBin, 30, c.now())).status, PickResult::Status::Running);
+  // Off (the default): the pair is carried.
+  BinpickCell d;
+  d.hand.close_on(2 * kScrewWidth);
+  StationPick off{test_config()};
+  off.prepare(d.cell);
+  EXPECT_EQ(off.on_target(d.cell, screw(kInBin, 30, d.now())).status, PickResult::Status::Running);
+}
+
+// Nothing seen on the station: frames without a target (on_idle) wait until station_timeout after
+// the part was set down, then the part is taken where it was released and dropped over the bin.
+TEST(StationPick, NoTargetOnTheStationForTheTimeoutClearsItIntoTheBin) {
+  BinpickCell c;
+  StationPickConfig cfg = test_config();
+  cfg.station_timeout = 5;
+  StationPick s{cfg};
+  s.prepare(c.cell);
+  EXPECT_EQ(s.on_idle(c.cell, c.now()).status, PickResult::Status::Ignored);  // at the bin: nothing to wait for
+  ASSERT_EQ(s.on_target(c.cell, screw(kInBin, 30, c.now())).status, PickResult::Status::Running);
+  const std::int64_t set_down = c.now();
+  const std::size_t sent = c.arm.trajectories().size();
+  EXPECT_EQ(s.on_idle(c.cell, set_down + 4'900'000'000).status, PickResult::Status::Ignored);
+  EXPECT_EQ(s.on_idle(c.cell, std::nullopt).status, PickResult::Status::Ignored);
+  EXPECT_EQ(c.arm.trajectories().size(), sent);
+  const PickResult r = s.on_idle(c.cell, set_down + 5'000'000'000);
+  ASSERT_EQ(r.status, PickResult::Status::Done) << r.message;
+  EXPECT_EQ(r.steps, (Steps{"to_station", "open", "descend", "close", "lift", "to_bin", "drop", "to_bin_shot"}));
+  EXPECT_NE(r.message.find("dropped back into the bin"), std::string::npos) << r.message;
+  const auto ends = motion_ends(c, r, sent);
+  // Taken where it was released (the station's release pose), dropped 0.15 m (base z) over the
+  // bin shot's spot, the arm back at the bin shot pose in the Bin phase, the slot still free.
+  expect_near(ends.at("descend").translation(), cfg.station_place + Eigen::Vector3d(0, 0, cfg.station_release_height),
+              1e-6, "blind pick on the station");
+  const Eigen::Vector3d shot = c.model.fk(s.bin_shot_joints()).translation();
+  expect_near(ends.at("to_bin").translation(), Eigen::Vector3d(shot.x(), shot.y(), 0.15), 1e-6, "drop over the bin");
+  EXPECT_LT((c.arm.joint_state().q - s.bin_shot_joints()).norm(), 1e-12);
+  EXPECT_EQ(s.phase(), StationPick::Phase::Bin);
+  EXPECT_EQ(s.next_slot(), 0);
+  // Off (0, the default): never given up.
+  BinpickCell d;
+  StationPick wait{test_config()};
+  wait.prepare(d.cell);
+  ASSERT_EQ(wait.on_target(d.cell, screw(kInBin, 30, d.now())).status, PickResult::Status::Running);
+  EXPECT_EQ(wait.on_idle(d.cell, d.now() + 3'600'000'000'000).status, PickResult::Status::Ignored);
 }
 
 // From elsewhere, the first target only brings the arm to the bin shot pose (its frame was not

@@ -11,7 +11,10 @@
      pose_jitter / yaw_jitter / seed parameters randomise them further. -->
 <mujoco model="binpick_ur10e">
   <compiler angle="degree" texturedir="textures"/>
-  <option timestep="0.002"/>
+  <!-- Elliptic friction cones with impratio 10 (MuJoCo's advice for grasping): with the default
+       pyramidal cone a screw held in the RG6's jaws crept 8 mm out of them and turned 12 deg while it
+       was carried to the pattern (plugins/sim/tests/sim_binpick_test.cpp). -->
+  <option timestep="0.002" cone="elliptic" impratio="10"/>
   <statistic extent="1" center="0.5 0 0.8"/>
   <visual>
     <global offwidth="640" offheight="480"/>
@@ -44,7 +47,11 @@
        The screws' thread: ridges on the tail half of the shank (drawn only, no contact), as the
        paper's screws have it ([UR10e-binpick] §3.7 tells the tail by its lines).
        Rolling and torsional friction (condim 6): with sliding friction alone a released screw rolls
-       on for a station's width, which no steel screw on a plate does. -->
+       on for a station's width, which no steel screw on a plate does.
+       The screws have hexagon heads, modelled as a box across the flats (13 mm, 6 mm high): standing
+       head down, a box face on the socket's floor gets several contact points, as a flat head has; a
+       cylinder's face gets one (MuJoCo's general convex collision), and 3 of 4 screws released upright
+       fell over against the socket's wall (41 deg). -->
   <default>
     <default class="part">
       <geom solref="0.004 1" solimp="0.95 0.99 0.001" condim="6" friction="1 0.02 0.002"/>
@@ -89,6 +96,13 @@
           contype="0" conaffinity="0"/>
     <!-- intermediate station: a dark plate where a part is released and detected again -->
     <geom name="station" type="box" pos="0.6 0.12 0.805" size="0.08 0.08 0.005" material="station"/>
+    <!-- tray for the parts no socket takes (the lighter, the pen): three lanes 5 cm apart along y, each
+         part laid down along x with its head towards +x (station_pick's flat_labels); the lane marks
+         are drawn only -->
+    <geom name="tray" type="box" pos="0.55 0.40 0.805" size="0.08 0.085 0.005" material="pattern"/>
+    <geom name="lane_0" type="box" pos="0.55 0.35 0.8101" size="0.07 0.0015 0.0001" material="hole" contype="0" conaffinity="0"/>
+    <geom name="lane_1" type="box" pos="0.55 0.40 0.8101" size="0.07 0.0015 0.0001" material="hole" contype="0" conaffinity="0"/>
+    <geom name="lane_2" type="box" pos="0.55 0.45 0.8101" size="0.07 0.0015 0.0001" material="hole" contype="0" conaffinity="0"/>
     <!-- placing pattern: 3 x 4 slots, 30 mm pitch: each a socket 19 mm square and 14 mm deep (four
          2 mm walls) that a screw's 13 mm head stands in, head down ([UR10e-binpick] §6) -->
     <body name="pattern" pos="0.35 0.4 0.8">
@@ -170,7 +184,7 @@
       <geom type="cylinder" fromto="-0.0079 0 0 -0.0071 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
       <geom type="cylinder" fromto="-0.0054 0 0 -0.0046 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
       <geom type="cylinder" fromto="-0.0029 0 0 -0.0021 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
-      <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
+      <geom type="box" pos="0.031 0 0" size="0.003 0.0065 0.0065" material="steel" mass="0.005"/>
     </body>
     <body name="obj_screw_1" childclass="part" pos="0.622 -0.226 0.8175" euler="0 0 -156">
       <freejoint/>
@@ -186,7 +200,7 @@
       <geom type="cylinder" fromto="-0.0079 0 0 -0.0071 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
       <geom type="cylinder" fromto="-0.0054 0 0 -0.0046 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
       <geom type="cylinder" fromto="-0.0029 0 0 -0.0021 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
-      <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
+      <geom type="box" pos="0.031 0 0" size="0.003 0.0065 0.0065" material="steel" mass="0.005"/>
     </body>
     <body name="obj_screw_2" childclass="part" pos="0.496 -0.300 0.8175" euler="0 0 -87">
       <freejoint/>
@@ -202,7 +216,7 @@
       <geom type="cylinder" fromto="-0.0079 0 0 -0.0071 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
       <geom type="cylinder" fromto="-0.0054 0 0 -0.0046 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
       <geom type="cylinder" fromto="-0.0029 0 0 -0.0021 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
-      <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
+      <geom type="box" pos="0.031 0 0" size="0.003 0.0065 0.0065" material="steel" mass="0.005"/>
     </body>
     <body name="obj_screw_3" childclass="part" pos="0.530 -0.162 0.8175" euler="0 0 -11">
       <freejoint/>
@@ -218,7 +232,7 @@
       <geom type="cylinder" fromto="-0.0079 0 0 -0.0071 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
       <geom type="cylinder" fromto="-0.0054 0 0 -0.0046 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
       <geom type="cylinder" fromto="-0.0029 0 0 -0.0021 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
-      <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
+      <geom type="box" pos="0.031 0 0" size="0.003 0.0065 0.0065" material="steel" mass="0.005"/>
     </body>
     <body name="obj_screw_4" childclass="part" pos="0.703 -0.247 0.8175" euler="0 0 50">
       <freejoint/>
@@ -234,7 +248,7 @@
       <geom type="cylinder" fromto="-0.0079 0 0 -0.0071 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
       <geom type="cylinder" fromto="-0.0054 0 0 -0.0046 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
       <geom type="cylinder" fromto="-0.0029 0 0 -0.0021 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
-      <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
+      <geom type="box" pos="0.031 0 0" size="0.003 0.0065 0.0065" material="steel" mass="0.005"/>
     </body>
     <body name="obj_screw_5" childclass="part" pos="0.506 -0.238 0.8175" euler="0 0 132">
       <freejoint/>
@@ -250,7 +264,7 @@
       <geom type="cylinder" fromto="-0.0079 0 0 -0.0071 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
       <geom type="cylinder" fromto="-0.0054 0 0 -0.0046 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
       <geom type="cylinder" fromto="-0.0029 0 0 -0.0021 0 0" size="0.00405" material="thread" mass="0" contype="0" conaffinity="0"/>
-      <geom type="cylinder" fromto="0.028 0 0 0.034 0 0" size="0.0065" material="steel" mass="0.005"/>
+      <geom type="box" pos="0.031 0 0" size="0.003 0.0065 0.0065" material="steel" mass="0.005"/>
     </body>
     <body name="obj_lighter" childclass="part" pos="0.545 -0.194 0.8170" euler="0 0 8">
       <freejoint/>

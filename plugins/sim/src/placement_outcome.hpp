@@ -18,7 +18,7 @@ class PlacementOutcome : public Node {
 
  private:
   std::shared_ptr<World> world_;
-  std::vector<int> slot_geoms_;
+  std::vector<int> slot_geoms_, lane_geoms_;
 };
 
 }  // namespace graspflow::sim

@@ -12,6 +12,6 @@ add_dependencies(sim_test graspflow_sim graspflow_sim_dataset)
 # The MJCF arm models against the DH models, and the scripted grasps of the four cells on the sim
 # arm and gripper (physics only; grasp_outcome from this plugin judges them).
 graspflow_add_test(sim_arm_mjcf_test SOURCES mjcf_test.cpp LIBS graspflow_sim_world LABELS sim arms)
-graspflow_add_test(sim_arm_test SOURCES sim_cell.cpp sim_grasp_test.cpp sim_handover_test.cpp LIBS graspflow_sim_world
+graspflow_add_test(sim_arm_test SOURCES sim_cell.cpp sim_grasp_test.cpp sim_handover_test.cpp sim_binpick_test.cpp LIBS graspflow_sim_world opencv_imgcodecs
                    LABELS sim arms)
 add_dependencies(sim_arm_test graspflow_sim)

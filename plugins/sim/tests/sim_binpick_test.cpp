@@ -1,0 +1,134 @@
+// The bin-picking cell's placing in the physics: station_pick with the graph's parameters
+// (graphs/binpick_ur10e.yaml) on the sim UR10e + RG6, fed with targets from the physics' part
+// poses instead of perception (this measures the arm's cycle alone). Each screw goes bin ->
+// station -> re-taken there -> its slot, head down; at the end every screw must still stand in its
+// slot (placement_outcome's rule: centre within 8 mm of the slot, axis within 20 deg of vertical,
+// head down). This is the test of the scene's physics too: with MuJoCo's default pyramidal cone a
+// held screw crept 8 mm out of the jaws and turned 12 deg on the way; a round head standing on
+// the socket's floor has one contact point, and most screws fell over against the socket's wall.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "sim_cell.hpp"
+#include "render.hpp"
+#include "station_pick.hpp"
+
+namespace graspflow::arms::test {
+namespace {
+
+struct Binpick {
+  Cell c{cell_scene("binpick_ur10e.xml"), "ur10e", "ur10e_base"};
+  StationPick strategy{config()};
+  PickCell cell{*c.arm, *c.hand};
+
+  static StationPickConfig config() {
+    StationPickConfig cfg;
+    cfg.station_release_height = 0.006;
+    cfg.place_grasp_offset = 0.015;
+    cfg.place_height = 0.05;
+    cfg.held_width_tolerance = 0.004;
+    return cfg;
+  }
+
+  // The part's pose as perception reports it: at its centre, x along its axis towards the head,
+  // approached from above; stamped now (after the last motion).
+  PickTarget truth(const std::string& id, double width) {
+    const Eigen::Isometry3d w = c.object_pose(id);
+    Eigen::Vector3d x = w.linear().col(0);
+    x.z() = 0;
+    PickTarget t;
+    t.pose = c.in_base(tool_pose(w.translation(), -Eigen::Vector3d::UnitZ(), x));
+    t.width = width;
+    t.object_id = id;
+    t.stamp_ns = c.arm->now_ns();
+    return t;
+  }
+
+  PickResult step(const std::string& id) {
+    const double t0 = c.world->time();
+    const PickResult r = strategy.on_target(cell, truth(id, 0.008));
+    std::printf("[%7.2f s] %s: %s\n", c.world->time(), id.c_str(), r.message.c_str());
+    if (const char* dir = std::getenv("BINPICK_FRAMES")) pictures(dir, id, t0);
+    return r;
+  }
+
+  // BINPICK_FRAMES=DIR: the pattern seen from the side every 0.25 s of each call, as DIR/NN_ID_KKK.png
+  // (for looking at a placing that fails).
+  void pictures(const std::string& dir, const std::string& id, double t0) {
+    static int call = 0;
+    ++call;
+    sim::Renderer renderer(*c.world, 480, 360);
+    sim::RenderRequest rq;
+    rq.width = 480;
+    rq.height = 360;
+    rq.fovy_deg = 40;
+    rq.depth = false;
+    const Eigen::Vector3d eye(0.33, 0.18, 0.95), at(0.33, 0.39, 0.84);
+    const Eigen::Vector3d z = (at - eye).normalized(), x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+    rq.world_T_optical.linear() << x, z.cross(x), z;
+    rq.world_T_optical.translation() = eye;
+    auto d = c.world->make_data();
+    sim::RenderOutput out;
+    int k = 0;
+    for (double t = std::max(t0, c.world->time() - 29); t <= c.world->time(); t += 0.25) {
+      if (!c.world->recorded_state_at(std::llround(t * 1e9), d.get())) continue;
+      renderer.render(d.get(), rq, out);
+      char name[512];
+      std::snprintf(name, sizeof name, "%s/%02d_%s_%03d.png", dir.c_str(), call, id.c_str(), k++);
+      cv::imwrite(name, out.bgr);
+    }
+  }
+
+  // Where the screw stands: centre offset from slot k (m) and its head axis from vertical (deg).
+  struct Stand {
+    double offset, tilt_deg;
+    bool head_down;
+  };
+  Stand stand(const std::string& id, int k) {
+    const Eigen::Isometry3d w = c.object_pose(id);
+    const Eigen::Vector3d slot = c.world_T_base * strategy.slot_position(k);
+    const Eigen::Vector3d axis = w.linear().col(0);
+    return {std::hypot(w.translation().x() - slot.x(), w.translation().y() - slot.y()),
+            std::acos(std::min(1.0, std::abs(axis.z()))) * 180 / M_PI, axis.z() < 0};
+  }
+};
+
+// screw_0 and screw_5 lie side by side in the scene's bin: the jaws close on both (about 15 mm),
+// and the strategy puts them back (held_width_tolerance) instead of carrying two.
+TEST(SimBinpick, ScrewsGoFromTheBinOverTheStationIntoThePatternHeadDown) {
+  Binpick b;
+  b.c.world->advance(0.5);  // the parts settle
+  // The scene starts at the bin shot pose: the first target is picked from there.
+  std::vector<std::pair<std::string, int>> placed;  // screw, slot
+  int put_back = 0;
+  for (const std::string id : {"screw_0", "screw_1", "screw_2", "screw_3", "screw_4"}) {
+    const int slot = b.strategy.next_slot();
+    const PickResult first = b.step(id);
+    if (first.status != PickResult::Status::Running) {
+      put_back += first.message.rfind("not picked: the gripper closed at", 0) == 0;
+      continue;
+    }
+    const PickResult second = b.step(id);
+    ASSERT_EQ(second.status, PickResult::Status::Done) << second.message;
+    if (b.strategy.next_slot() == slot + 1) placed.emplace_back(id, slot);
+  }
+  EXPECT_EQ(put_back, 1);  // screw_0, with screw_5 beside it
+  b.c.world->advance(1.0);
+  // Every screw placed, and each still stands in its slot once the later ones went in beside it.
+  EXPECT_EQ(placed.size(), 4u);
+  for (const auto& [screw, k] : placed) {
+    const auto s = b.stand(screw, k);
+    std::printf("  %s in slot %d: %.1f mm off, %.1f deg from vertical, head %s\n", screw.c_str(), k, s.offset * 1000,
+                s.tilt_deg, s.head_down ? "down" : "up");
+    EXPECT_LT(s.offset, 0.008) << screw;
+    EXPECT_LT(s.tilt_deg, 20) << screw;
+    EXPECT_TRUE(s.head_down) << screw;
+  }
+}
+
+}  // namespace
+}  // namespace graspflow::arms::test
