@@ -8,14 +8,19 @@ resources:
   # Released on the station with the part's axis where it was held (6 mm above the plate: it is set
   # down, not dropped, so it stays where the arm put it).
   # Held 15 mm towards the tail for the pattern, so the head hangs below the tilted RG6's body;
-  # released with the head just above the socket's floor (at 0.041 or 0.051 m the screw leans out).
+  # released with the head 1 mm above the socket's floor (the head's end is 49 mm below the TCP;
+  # 0.045-0.055 all stand in plugins/sim/tests/sim_binpick_test.cpp). Closed more than 4 mm wider
+  # than the part (two screws side by side): put back, and the next frame decides again. 5 s on the
+  # station without a target: the part goes back into the bin. The lighter and the pen fit no
+  # socket: they are laid down in the tray's lanes, head towards +x.
   pick: {type: station_pick, params: {mode: "${mode}", station_release_height: 0.006, place_grasp_offset: 0.015,
-                                      place_height: 0.045}}
+                                      place_height: 0.05, held_width_tolerance: 0.004, station_timeout: 5,
+                                      flat_labels: [lighter, marker], tray_origin: [0.55, 0.35, 0.01]}}
 nodes:
   # max_age 0: the camera streams while the arm moves; station_pick itself ignores every frame
   # taken before its last motion ended (arm_stale in the report).
   arm:    {type: arm_pick_sink, params: {arm: ur10e, gripper: gripper, strategy: pick, max_grasps: 0, max_age: 0}}
-  # At the end: which parts stand in the pattern's slots, head down.
+  # At the end: which parts stand in the pattern's slots, head down, and which lie in the tray, head to +x.
   placed: {type: placement_outcome, params: {world: world}}
 edges:
   - {from: to_grasps.targets, to: arm.target, queue: 1, policy: latest}

@@ -14,6 +14,7 @@
 // across the part. A parallel gripper does not care about x's sign; the station strategy does.
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "detections_to_grasps.hpp"
 #include "graspflow/types/image.hpp"
@@ -28,7 +29,8 @@ Contract DetectionsToGrasps::describe() {
   c.input<Image>("image", "the image they were found in: its CameraModel and optical frame (frame_id)");
   c.optional_input<std::vector<double>>("depth", "per detection, metres along the optical axis to the part's top "
                                                  "(two_shot_depth); NaN or absent: the surface height");
-  c.primary_output<GraspTargets>("targets", "top grasps in target_frame: nearest first with depths, else best score");
+  c.primary_output<GraspTargets>("targets", "top grasps in target_frame: those with clear jaws first (jaw_opening_m), "
+                                            "then nearest first with depths, else best score");
   c.param<std::string>("target_frame", "base_link", "frame of the targets (the arm's base frame)")
       .check<std::string>([](const std::string& v) { return !v.empty(); }, "must not be empty");
   c.param<std::string>("camera_frame", "", "the camera's optical frame; empty: the image's frame_id");
@@ -45,6 +47,13 @@ Contract DetectionsToGrasps::describe() {
   c.param<double>("width_margin", 0.01, "m added to the part's width for the opening").range(0, 1);
   c.param<double>("max_width", 0.16, "widest opening (OnRobot RG6: 160 mm); wider parts get no target").range(0, 10);
   c.param<double>("min_score", 0.0, "detections scored lower get no target").range(0, 1);
+  c.param<double>("jaw_opening_m", 0.0,
+                  "the gripper's opening at the pick, m; > 0: a part with another detection in what the jaws sweep "
+                  "(jaw_length_m along its axis; the opening and both jaws across) is ranked after the parts with "
+                  "clear jaws (it would be closed on too, or lie under a jaw); 0: not checked")
+      .range(0, 1);
+  c.param<double>("jaw_length_m", 0.024, "a jaw's pad along the part's axis, m (OnRobot RG6: 24 mm)").range(0.001, 1);
+  c.param<double>("jaw_thickness_m", 0.01, "a jaw's pad across the part's axis, m").range(0.001, 1);
   return c;
 }
 
@@ -60,6 +69,41 @@ void DetectionsToGrasps::start(NodeContext& ctx) {
   grasp_.width_margin = p.get<double>("width_margin");
   grasp_.max_width = p.get<double>("max_width");
   min_score_ = p.get<double>("min_score");
+  jaw_opening_ = p.get<double>("jaw_opening_m");
+  jaw_length_ = p.get<double>("jaw_length_m");
+  jaw_thickness_ = p.get<double>("jaw_thickness_m");
+}
+
+namespace {
+
+// A detection's extent in the image: its rotated rect where orientation gave one, else its box.
+cv::RotatedRect extent(const Detection& d) {
+  if (d.rotated.size.width > 0 && d.rotated.size.height > 0) return d.rotated;
+  return {cv::Point2f(static_cast<float>(d.box.x + d.box.width / 2), static_cast<float>(d.box.y + d.box.height / 2)),
+          cv::Size2f(static_cast<float>(d.box.width), static_cast<float>(d.box.height)), 0.f};
+}
+
+}  // namespace
+
+// What the jaws sweep at detection i: jaw_length_m along the part's axis, the opening and both
+// jaws across it (in pixels at the part's distance), against the other detections' extents: a
+// part there is either under a jaw or closed on with this one.
+bool DetectionsToGrasps::jaws_blocked(const Detections& dets, std::size_t i, const GraspTarget& t, const CameraModel& K,
+                                      const Eigen::Isometry3d& target_T_camera) const {
+  const Detection& d = dets.items[i];
+  const double z = (target_T_camera.inverse() * t.pose.translation()).z();
+  if (!(z > 0)) return false;
+  const double px_per_m = 0.5 * (K.fx + K.fy) / z;
+  const cv::RotatedRect swept(d.rotated.center,
+                              cv::Size2f(static_cast<float>(jaw_length_ * px_per_m),
+                                         static_cast<float>((jaw_opening_ + 2 * jaw_thickness_) * px_per_m)),
+                              d.rotated.angle);
+  for (std::size_t j = 0; j < dets.items.size(); ++j) {
+    if (j == i) continue;
+    std::vector<cv::Point2f> overlap;
+    if (cv::rotatedRectangleIntersection(swept, extent(dets.items[j]), overlap) != cv::INTERSECT_NONE) return true;
+  }
+  return false;
 }
 
 void DetectionsToGrasps::process(NodeContext& ctx) {
@@ -90,7 +134,9 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
   struct Ranked {
     GraspTarget target;
     double distance;
+    bool blocked;
   };
+  int blocked = 0;
   std::vector<Ranked> ranked;
   for (std::size_t i = 0; i < dets.items.size(); ++i) {
     const Detection& d = dets.items[i];
@@ -101,15 +147,22 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
       ctx.log(LogLevel::Info, "a '" + d.label + "' without an orientation (no lines in its box): not picked");
     if (g.failure == PartGrasp::Failure::TooWide && log_.first("wide " + d.label))
       ctx.log(LogLevel::Warn, "'" + d.label + "' needs " + std::to_string(g.width) + " m, wider than max_width: not picked");
-    if (g.target)
-      ranked.push_back({std::move(*g.target), std::isfinite(z) && z > 0 ? z : std::numeric_limits<double>::infinity()});
+    if (g.target) {
+      const bool jaws = jaw_opening_ > 0 && jaws_blocked(dets, i, *g.target, K, *T);
+      blocked += jaws;
+      ranked.push_back(
+          {std::move(*g.target), std::isfinite(z) && z > 0 ? z : std::numeric_limits<double>::infinity(), jaws});
+    }
   }
-  // Nearest first (the top of a pile, [UR10e-binpick] §6's two-shot run), then the best score.
+  // Clear jaws first (jaw_opening_m), then the nearest (the top of a pile, [UR10e-binpick] §6's
+  // two-shot run), then the best score.
   std::stable_sort(ranked.begin(), ranked.end(), [](const Ranked& a, const Ranked& b) {
+    if (a.blocked != b.blocked) return !a.blocked;
     return a.distance != b.distance ? a.distance < b.distance : a.target.score > b.target.score;
   });
   for (auto& r : ranked) out.targets.push_back(std::move(r.target));
   ctx.record("grasp_targets", static_cast<double>(out.targets.size()));
+  if (jaw_opening_ > 0) ctx.record("grasp_targets_blocked", blocked);
   ctx.emit("targets", std::move(out));
 }
 

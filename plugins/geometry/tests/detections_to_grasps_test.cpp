@@ -191,6 +191,32 @@ TEST(DetectionsToGrasps, MeasuredDepthsPlaceThePartAndTheNearestComesFirst) {
   EXPECT_NEAR(g_out[0].targets[0].pose.translation().z(), 0.014, 1e-9);
 }
 
+// Two screws side by side 12 mm apart (a 40 mm opening closes on both) and one alone: with jaw_opening_m the one alone comes first, the pair after it; without, the order
+// is the detector's (all at the surface's distance, the same score).
+TEST(DetectionsToGrasps, PartsWithAnotherWhereAJawGoesComeLast) {
+  const auto K = wrist(false);
+  const Eigen::Vector3d a(0.60, -0.25, 0.014), b(0.60, -0.238, 0.014), alone(0.52, -0.18, 0.014);
+  prepare(K, {screw(K, a, 0.0), screw(K, b, 0.0), screw(K, alone, 0.0)});
+  auto r = run(false, {"grasps.jaw_opening_m=0.04"});
+  ASSERT_TRUE(r.result.ok) << r.result.error;
+  ASSERT_EQ(g_out.size(), 1u);
+  ASSERT_EQ(g_out[0].targets.size(), 3u);
+  EXPECT_EQ(g_out[0].targets[0].object_id, "screw_2");
+  EXPECT_EQ(g_out[0].targets[1].object_id, "screw_0");
+  EXPECT_EQ(g_out[0].targets[2].object_id, "screw_1");
+  EXPECT_EQ(r.result.report.metrics.at("grasp_targets_blocked").mean, 2.0);
+  // 60 mm apart the jaws (reaching 30 mm from the axis) are clear: the detector's order.
+  prepare(K, {screw(K, a, 0.0), screw(K, {0.60, -0.19, 0.014}, 0.0), screw(K, alone, 0.0)});
+  r = run(false, {"grasps.jaw_opening_m=0.04"});
+  ASSERT_TRUE(r.result.ok) << r.result.error;
+  ASSERT_EQ(g_out.at(0).targets.size(), 3u);
+  EXPECT_EQ(g_out[0].targets[0].object_id, "screw_0");
+  EXPECT_EQ(r.result.report.metrics.at("grasp_targets_blocked").mean, 0.0);
+  prepare(K, {screw(K, a, 0.0), screw(K, b, 0.0), screw(K, alone, 0.0)});
+  ASSERT_TRUE(run(false).result.ok);
+  EXPECT_EQ(g_out.at(0).targets.at(0).object_id, "screw_0");
+}
+
 TEST(DetectionsToGrasps, PartsWithoutOrientationOrTooWideGetNoTarget) {
   const auto K = wrist(false);
   gf::Detection none = screw(K, {0.6, -0.25, 0.014}, 0.0);

@@ -73,6 +73,9 @@ class CannyHoughOrientation : public gf::Node {
         "object's axis in (-90, 90] (image x right, y down, clockwise), width = the box's chord along the axis, "
         "height = the lines' spread across it; a box with no lines keeps rotated size 0 (unknown) and is logged");
     c.required_param<double>("object_length_m", "ObjectLength of eq. 4.2: the part's real length, m").range(1e-4, 10);
+    c.param<std::vector<double>>("object_lengths_m", std::vector<double>{},
+                                 "per class id: that class's ObjectLength, m; empty or missing class: object_length_m")
+        .range(1e-4, 10);
     c.param<double>("length_factor", 0.7, "eq. 4.2's 0.7: the share of the expected length a line must have")
         .range(0.05, 1.0);
     c.param<double>("pixel_size", 0.0,
@@ -83,6 +86,10 @@ class CannyHoughOrientation : public gf::Node {
         .range(0.01, 100);
     c.param<double>("min_line_length_px", 0.0, "when > 0: this minimum line length instead of eq. 4.2")
         .range(0, 1e5);
+    c.param<double>("box_margin_px", 0.0,
+                    "px added on each side of a detection's box before the search (clipped to the image): a box as "
+                    "tight as the part cuts the edges along its sides out of it")
+        .range(0, 1000);
     declare_canny(c);
     c.param<std::int64_t>("hough_threshold", 30, "Hough accumulator votes").range(1, 100000);
     c.param<double>("hough_rho_px", 1.0, "Hough distance resolution, px").range(0.1, 100);
@@ -109,10 +116,12 @@ class CannyHoughOrientation : public gf::Node {
     params_.picking = p.get<std::string>("picking_point") == "box_centre" ? ori::PickingPoint::BoxCentre
                                                                          : ori::PickingPoint::Lines;
     length_m_ = p.get<double>("object_length_m");
+    lengths_m_ = p.get<std::vector<double>>("object_lengths_m");
     factor_ = p.get<double>("length_factor");
     pixel_size_ = p.get<double>("pixel_size");
     distance_m_ = p.get<double>("distance_m");
     fixed_min_px_ = p.get<double>("min_line_length_px");
+    margin_px_ = p.get<double>("box_margin_px");
   }
 
   void process(gf::NodeContext& ctx) override {
@@ -133,9 +142,16 @@ class CannyHoughOrientation : public gf::Node {
     }
     for (std::size_t i = 0; i < out.items.size(); ++i) {
       auto& d = out.items[i];
-      const cv::Rect2d box = search_box(d);
+      cv::Rect2d box = search_box(d);
+      if (margin_px_ > 0 && box.area() > 0) {
+        box = cv::Rect2d(box.x - margin_px_, box.y - margin_px_, box.width + 2 * margin_px_, box.height + 2 * margin_px_) &
+              cv::Rect2d(0, 0, gray.cols, gray.rows);
+      }
       ori::OrientationParams p = params_;
-      p.hough.min_length_px = min_length(img, depth, box);
+      const double length = d.class_id >= 0 && static_cast<std::size_t>(d.class_id) < lengths_m_.size()
+                                ? lengths_m_[static_cast<std::size_t>(d.class_id)]
+                                : length_m_;
+      p.hough.min_length_px = min_length(img, depth, box, length);
       const ori::Orientation o = ori::estimate_orientation(gray, box, p);
       ctx.record("orientation_found", o.found ? 1.0 : 0.0);
       ctx.record("orientation_min_length_px", p.hough.min_length_px);
@@ -156,7 +172,7 @@ class CannyHoughOrientation : public gf::Node {
  private:
   // Eq. 4.2 for one box: the distance from the depth image where it has one, the pixel size from
   // the parameter or the camera model.
-  double min_length(const gf::Image& img, const gf::DepthImage* depth, const cv::Rect2d& box) const {
+  double min_length(const gf::Image& img, const gf::DepthImage* depth, const cv::Rect2d& box, double length_m) const {
     if (fixed_min_px_ > 0) return fixed_min_px_;
     double distance = distance_m_;
     if (depth) {
@@ -172,17 +188,18 @@ class CannyHoughOrientation : public gf::Node {
         distance = z[z.size() / 2];
       }
     }
-    if (pixel_size_ > 0) return ori::min_line_length_px(length_m_, pixel_size_, distance, factor_);
+    if (pixel_size_ > 0) return ori::min_line_length_px(length_m, pixel_size_, distance, factor_);
     const gf::CameraModel* cam = img.camera ? &*img.camera : depth && depth->camera ? &*depth->camera : nullptr;
     if (!cam || !(cam->fx > 0 && cam->fy > 0))
       throw std::invalid_argument("pixel_size is 0 and the image has no CameraModel: set pixel_size "
                                   "(pitch / focal length) or min_line_length_px");
     // A line can point any way: the mean of the two focal lengths.
-    return ori::min_line_length_px_from_focal(length_m_, 0.5 * (cam->fx + cam->fy), distance, factor_);
+    return ori::min_line_length_px_from_focal(length_m, 0.5 * (cam->fx + cam->fy), distance, factor_);
   }
 
   ori::OrientationParams params_;
-  double length_m_ = 0, factor_ = 0.7, pixel_size_ = 0, distance_m_ = 0.5, fixed_min_px_ = 0;
+  std::vector<double> lengths_m_;
+  double length_m_ = 0, factor_ = 0.7, pixel_size_ = 0, distance_m_ = 0.5, fixed_min_px_ = 0, margin_px_ = 0;
 };
 
 class HeadTailNode : public gf::Node {
@@ -206,11 +223,16 @@ class HeadTailNode : public gf::Node {
     c.param<std::int64_t>("hough_threshold", 5, "Hough votes of the short lines").range(1, 100000);
     c.param<double>("min_line_length_px", 6.0, "shortest line counted, px (a thread flank)").range(1, 1e5);
     c.param<double>("max_line_gap_px", 2.0, "largest gap joined within one line, px").range(0, 1e4);
+    c.param<std::vector<std::string>>("head_busier", std::vector<std::string>{},
+                                      "labels whose head is the half with MORE lines (a lighter's metal top, a "
+                                      "pen's cap have more edges than their plain body); the paper's rule, for "
+                                      "screws, is the other way");
     return c;
   }
 
   void start(gf::NodeContext& ctx) override {
     const auto& p = ctx.params();
+    head_busier_ = p.get<std::vector<std::string>>("head_busier");
     params_.canny = read_canny(p);
     params_.mode = p.get<std::string>("count") == "edge_pixels" ? ori::CountMode::EdgePixels : ori::CountMode::Lines;
     params_.hough.threshold = p.get<int>("hough_threshold");
@@ -239,7 +261,9 @@ class HeadTailNode : public gf::Node {
         continue;
       }
       ctx.record("head_tail_confidence", h.confidence);
-      d.rotated.angle = static_cast<float>(h.head_deg);
+      const bool busier = std::find(head_busier_.begin(), head_busier_.end(), d.label) != head_busier_.end();
+      const double head = busier ? (h.head_deg > 0 ? h.head_deg - 180 : h.head_deg + 180) : h.head_deg;
+      d.rotated.angle = static_cast<float>(head);
       confidence[i] = h.confidence;
     }
     ctx.emit("detections", std::move(out));
@@ -248,6 +272,7 @@ class HeadTailNode : public gf::Node {
 
  private:
   ori::HeadTailParams params_;
+  std::vector<std::string> head_busier_;
 };
 
 }  // namespace
