@@ -6,19 +6,24 @@ nodes:
   detector:  {type: yolo_detector, params: {model: ../../plugins/yolo/models/binpick_yolo.onnx,
                                             names: ../../plugins/yolo/models/binpick.names, confidence: 0.4}}
   # Eq. 4.2 per class (screw 68 mm, lighter 87 mm, marker 130 mm long); boxes grown by 4 px, as
-  # the detector's boxes are about as tight as the parts and cut their long edges.
+  # the detector's boxes are about as tight as the parts and cut their long edges. Edges from the
+  # colour: the red lighter has the blue bin's grey (83 against 84). Lines of half the length, not
+  # eq. 4.2's 0.7: the dark thread breaks a screw's outline on the bin (grey 97 against 84), and
+  # the longest line of a screw lying alone there is ~55 % of it (none at 0.7).
   orient:    {type: canny_hough_orientation, params: {object_length_m: 0.068, object_lengths_m: [0.068, 0.087, 0.13],
-                                                      box_margin_px: 4, distance_m: 0.83}}
+                                                      length_factor: 0.5, box_margin_px: 4, distance_m: 0.83,
+                                                      colour_edges: true}}
   # The lighter's metal top and the pen's cap have more edges than their bodies: their head is the
   # busier half (the paper's rule, for screws, the other way).
-  headtail:  {type: head_tail, params: {head_busier: [lighter, marker]}}
+  headtail:  {type: head_tail, params: {head_busier: [lighter, marker], colour_edges: true}}
   # Parts: screw (shank 8 mm, head 13 mm), lighter (25 x 13 mm), marker (19 mm); their axes lie
   # 5, 6.5 and 9 mm above the floor, the bin floor at z = 0.01 m in base_link. Widths where the
   # jaws hold them (the screw at its shank): the strategy compares the closed width with them.
-  # Parts with another part where a jaw of the 40 mm opening comes down are picked last.
+  # Parts with another part under or between the jaws of the 40 mm opening are not picked (a jaw
+  # that came down on the lighter beside a screw stalled the arm).
   to_grasps: {type: detections_to_grasps, params: {surface_z: 0.01, heights: [0.005, 0.0065, 0.009],
                                                    widths: [0.008, 0.025, 0.019], width_margin: 0, max_width: 0.16,
-                                                   jaw_opening_m: 0.04}}
+                                                   jaw_opening_m: 0.04, blocked: skip}}
 edges:
   - camera.image -> detector.image
   - camera.image -> orient.image

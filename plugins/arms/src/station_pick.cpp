@@ -358,8 +358,8 @@ PickResult StationPick::pick_to_tray(PickCell& cell, const PickTarget& target) {
     head.normalize();
     const Eigen::Vector3d at = target.pose.translation() + cfg_.grasp_depth_offset * z;
     const Eigen::Isometry3d grasp = tool_pose(at, z, head);
-    const double held = std::max(0.0, at.z() - cfg_.station_place.z());
-    const Eigen::Isometry3d put = tool_pose(lane_position(lane) + (held + 0.001) * Eigen::Vector3d::UnitZ(),
+    const double held_at = std::max(0.0, at.z() - cfg_.station_place.z());  // the axis above the station
+    const Eigen::Isometry3d put = tool_pose(lane_position(lane) + (held_at + 0.001) * Eigen::Vector3d::UnitZ(),
                                             -Eigen::Vector3d::UnitZ(),
                                             {std::cos(cfg_.tray_head_yaw), std::sin(cfg_.tray_head_yaw), 0});
     arm.guard().check_pose(grasp, "grasp pose");

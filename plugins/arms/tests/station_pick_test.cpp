@@ -447,6 +447,59 @@ TEST(StationPick, NoTargetOnTheStationForTheTimeoutClearsItIntoTheBin) {
   EXPECT_EQ(wait.on_idle(d.cell, d.now() + 3'600'000'000'000).status, PickResult::Status::Ignored);
 }
 
+// The lighter (flat_labels) goes from the station to the tray's lanes in order, lying with its head
+// towards +x whichever way it pointed on the station, released at the height it was held at;
+// a full tray refuses the next one; screws still go to the pattern.
+TEST(StationPick, FlatPartsAreLaidInTheTrayHeadTowardsItsHeadSide) {
+  BinpickCell c;
+  StationPickConfig cfg = test_config();
+  cfg.flat_labels = {"lighter"};
+  cfg.tray_lanes = 2;
+  StationPick s{cfg};
+  s.prepare(c.cell);
+  EXPECT_TRUE(s.is_flat("lighter_0"));
+  EXPECT_TRUE(s.is_flat("lighter"));
+  EXPECT_FALSE(s.is_flat("lighter_x"));
+  EXPECT_FALSE(s.is_flat("screw_0"));
+  for (const double head_yaw : {170.0, -20.0}) {
+    PickTarget bin = screw(kInBin, 30, c.now());
+    bin.object_id = "lighter_0";
+    ASSERT_EQ(s.on_target(c.cell, bin).status, PickResult::Status::Running);
+    const int lane = s.next_lane();
+    PickTarget on = screw(kOnStation, head_yaw, c.now());
+    on.object_id = "lighter_1";
+    const std::size_t sent = c.arm.trajectories().size();
+    const PickResult r = s.on_target(c.cell, on);
+    ASSERT_EQ(r.status, PickResult::Status::Done) << r.message;
+    EXPECT_EQ(r.steps, (Steps{"to_pick", "open", "descend", "close", "lift", "to_tray", "lower", "release", "rise",
+                              "to_bin_shot"}));
+    EXPECT_NE(r.message.find("laid down in lane " + std::to_string(lane)), std::string::npos) << r.message;
+    const auto ends = motion_ends(c, r, sent);
+    const Eigen::Isometry3d put = ends.at("lower");
+    expect_near(put.translation(),
+                s.lane_position(lane) + Eigen::Vector3d(0, 0, kOnStation.z() - cfg.station_place.z() + 0.001), 1e-6,
+                "release in the lane");
+    EXPECT_GT(put.linear().col(0).x(), 0.9999) << "head " << head_yaw;  // the part's head (the tool x) along +x
+    EXPECT_LT(put.linear().col(2).z(), -0.9999);
+    EXPECT_EQ(s.next_lane(), lane + 1);
+    EXPECT_EQ(s.next_slot(), 0);
+  }
+  PickTarget bin = screw(kInBin, 30, c.now());
+  bin.object_id = "lighter_2";
+  ASSERT_EQ(s.on_target(c.cell, bin).status, PickResult::Status::Running);
+  PickTarget on = screw(kOnStation, 0, c.now());
+  on.object_id = "lighter_2";
+  const std::size_t sent = c.arm.trajectories().size();
+  const PickResult full = s.on_target(c.cell, on);
+  EXPECT_EQ(full.status, PickResult::Status::Rejected);
+  EXPECT_NE(full.message.find("the tray is full"), std::string::npos) << full.message;
+  EXPECT_EQ(c.arm.trajectories().size(), sent);
+  // A screw on the station still goes to the pattern.
+  const PickResult placed = s.on_target(c.cell, screw(kOnStation, 0, c.now()));
+  ASSERT_EQ(placed.status, PickResult::Status::Done) << placed.message;
+  EXPECT_EQ(s.next_slot(), 1);
+}
+
 // From elsewhere, the first target only brings the arm to the bin shot pose (its frame was not
 // taken there).
 TEST(StationPick, StartsByGoingToTheBinShotPose) {

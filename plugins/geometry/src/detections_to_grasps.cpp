@@ -52,6 +52,10 @@ Contract DetectionsToGrasps::describe() {
                   "(jaw_length_m along its axis; the opening and both jaws across) is ranked after the parts with "
                   "clear jaws (it would be closed on too, or lie under a jaw); 0: not checked")
       .range(0, 1);
+  c.param<std::string>("blocked", "last",
+                       "what a part with another detection in its jaws' sweep gets: ranked last, or skipped (no "
+                       "target: the jaws would come down on another part)")
+      .one_of({"last", "skip"});
   c.param<double>("jaw_length_m", 0.024, "a jaw's pad along the part's axis, m (OnRobot RG6: 24 mm)").range(0.001, 1);
   c.param<double>("jaw_thickness_m", 0.01, "a jaw's pad across the part's axis, m").range(0.001, 1);
   return c;
@@ -70,6 +74,7 @@ void DetectionsToGrasps::start(NodeContext& ctx) {
   grasp_.max_width = p.get<double>("max_width");
   min_score_ = p.get<double>("min_score");
   jaw_opening_ = p.get<double>("jaw_opening_m");
+  skip_blocked_ = p.get<std::string>("blocked") == "skip";
   jaw_length_ = p.get<double>("jaw_length_m");
   jaw_thickness_ = p.get<double>("jaw_thickness_m");
 }
@@ -150,6 +155,7 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
     if (g.target) {
       const bool jaws = jaw_opening_ > 0 && jaws_blocked(dets, i, *g.target, K, *T);
       blocked += jaws;
+      if (jaws && skip_blocked_) continue;
       ranked.push_back(
           {std::move(*g.target), std::isfinite(z) && z > 0 ? z : std::numeric_limits<double>::infinity(), jaws});
     }

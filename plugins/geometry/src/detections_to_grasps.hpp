@@ -24,6 +24,7 @@ class DetectionsToGrasps : public Node {
   std::string target_frame_, camera_frame_;
   PartGraspParams grasp_;
   double min_score_ = 0, jaw_opening_ = 0, jaw_length_ = 0.024, jaw_thickness_ = 0.01;
+  bool skip_blocked_ = false;
   OnceLog log_;
 };
 

@@ -215,6 +215,10 @@ TEST(DetectionsToGrasps, PartsWithAnotherWhereAJawGoesComeLast) {
   prepare(K, {screw(K, a, 0.0), screw(K, b, 0.0), screw(K, alone, 0.0)});
   ASSERT_TRUE(run(false).result.ok);
   EXPECT_EQ(g_out.at(0).targets.at(0).object_id, "screw_0");
+  // blocked: skip leaves only the part alone.
+  ASSERT_TRUE(run(false, {"grasps.jaw_opening_m=0.04", "grasps.blocked=skip"}).result.ok);
+  ASSERT_EQ(g_out.at(0).targets.size(), 1u);
+  EXPECT_EQ(g_out[0].targets[0].object_id, "screw_2");
 }
 
 TEST(DetectionsToGrasps, PartsWithoutOrientationOrTooWideGetNoTarget) {

@@ -43,6 +43,16 @@ void declare_canny(gf::Contract& c) {
   c.param<std::int64_t>("blur_kernel", 3, "Gaussian pre-blur inside the box, px (odd); 0 or 1: none")
       .range(0, 31)
       .check<std::int64_t>([](std::int64_t k) { return k <= 1 || k % 2 == 1; }, "must be 0, 1 or odd");
+  c.param<bool>("colour_edges", false,
+                "colour images: edges from the channel with the strongest gradient, not from the grey (a red part "
+                "on a blue bin can have the bin's grey)");
+}
+
+// The image the edges are taken from: its grey, or with colour_edges a bgr8 / rgb8 image itself
+// (the channels' order does not matter to the strongest gradient).
+cv::Mat edge_source(const gf::Image& img, const ori::CannyParams& c) {
+  if (c.colour && (img.encoding == "bgr8" || img.encoding == "rgb8") && img.mat.type() == CV_8UC3) return img.mat;
+  return gray_of(img);
 }
 
 ori::CannyParams read_canny(const gf::Params& p) {
@@ -50,6 +60,7 @@ ori::CannyParams read_canny(const gf::Params& p) {
   c.low = p.get<double>("canny_low");
   c.high = p.get<double>("canny_high");
   c.blur_kernel = p.get<int>("blur_kernel");
+  c.colour = p.get<bool>("colour_edges");
   if (c.low > c.high) throw std::invalid_argument("parameters 'canny_low'/'canny_high': needs canny_low <= canny_high");
   return c;
 }
@@ -128,15 +139,15 @@ class CannyHoughOrientation : public gf::Node {
     const auto& img = ctx.in<gf::Image>("image");
     gf::Detections out = ctx.in<gf::Detections>("detections");
     for (auto& d : out.items) d.rotated = cv::RotatedRect();
-    const cv::Mat gray = gray_of(img);
-    if (gray.empty()) {
+    const cv::Mat src = edge_source(img, params_.canny);
+    if (src.empty()) {
       if (!out.items.empty()) ctx.log(gf::LogLevel::Warn, "empty image: detections passed on without orientation");
       ctx.emit("detections", std::move(out));
       return;
     }
-    if (out.image_size.area() == 0) out.image_size = gray.size();
+    if (out.image_size.area() == 0) out.image_size = src.size();
     const gf::DepthImage* depth = ctx.has("depth") ? &ctx.in<gf::DepthImage>("depth") : nullptr;
-    if (depth && (depth->depth.size() != gray.size() || depth->depth.type() != CV_32FC1)) {
+    if (depth && (depth->depth.size() != src.size() || depth->depth.type() != CV_32FC1)) {
       ctx.log(gf::LogLevel::Warn, "input 'depth': not a CV_32F image of the image's size; distance_m used");
       depth = nullptr;
     }
@@ -145,14 +156,14 @@ class CannyHoughOrientation : public gf::Node {
       cv::Rect2d box = search_box(d);
       if (margin_px_ > 0 && box.area() > 0) {
         box = cv::Rect2d(box.x - margin_px_, box.y - margin_px_, box.width + 2 * margin_px_, box.height + 2 * margin_px_) &
-              cv::Rect2d(0, 0, gray.cols, gray.rows);
+              cv::Rect2d(0, 0, src.cols, src.rows);
       }
       ori::OrientationParams p = params_;
       const double length = d.class_id >= 0 && static_cast<std::size_t>(d.class_id) < lengths_m_.size()
                                 ? lengths_m_[static_cast<std::size_t>(d.class_id)]
                                 : length_m_;
       p.hough.min_length_px = min_length(img, depth, box, length);
-      const ori::Orientation o = ori::estimate_orientation(gray, box, p);
+      const ori::Orientation o = ori::estimate_orientation(src, box, p);
       ctx.record("orientation_found", o.found ? 1.0 : 0.0);
       ctx.record("orientation_min_length_px", p.hough.min_length_px);
       if (!o.found) {
@@ -244,16 +255,16 @@ class HeadTailNode : public gf::Node {
     const auto& img = ctx.in<gf::Image>("image");
     gf::Detections out = ctx.in<gf::Detections>("detections");
     std::vector<double> confidence(out.items.size(), 0.0);
-    const cv::Mat gray = gray_of(img);
-    if (gray.empty() && !out.items.empty())
+    const cv::Mat src = edge_source(img, params_.canny);
+    if (src.empty() && !out.items.empty())
       ctx.log(gf::LogLevel::Warn, "empty image: detections passed on, head unknown");
-    for (std::size_t i = 0; i < out.items.size() && !gray.empty(); ++i) {
+    for (std::size_t i = 0; i < out.items.size() && !src.empty(); ++i) {
       auto& d = out.items[i];
       if (!(d.rotated.size.width > 0 && d.rotated.size.height > 0)) {
         ctx.record("head_tail_known", 0.0);
         continue;  // no orientation to resolve: canny_hough_orientation already said why
       }
-      const ori::HeadTail h = ori::head_tail(gray, search_box(d), d.rotated.angle, params_);
+      const ori::HeadTail h = ori::head_tail(src, search_box(d), d.rotated.angle, params_);
       ctx.record("head_tail_known", h.known ? 1.0 : 0.0);
       if (!h.known) {
         ctx.log(gf::LogLevel::Warn, "detection " + std::to_string(i) + " ('" + d.label +

@@ -119,7 +119,7 @@ cv::Mat edges_in_box(const cv::Mat& image, const cv::Rect2d& box, const CannyPar
   if (!image.empty()) roi = clip_to_image(box, image.size());
   if (roi_out) *roi_out = roi;
   if (roi.area() == 0) return edges;
-  cv::Mat patch = to_gray(image(roi));
+  cv::Mat patch = canny.colour && image.type() == CV_8UC3 ? image(roi).clone() : to_gray(image(roi));
   // The blur sees only the box: what lies outside belongs to other parts in a bin.
   if (canny.blur_kernel > 1) {
     const int k = canny.blur_kernel | 1;

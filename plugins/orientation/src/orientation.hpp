@@ -50,6 +50,9 @@ struct CannyParams {
   double low = 50, high = 150;  // hysteresis thresholds (cv::Canny)
   int aperture = 3;             // Sobel aperture: 3, 5 or 7
   int blur_kernel = 3;          // Gaussian pre-blur against sensor noise; <= 1: none
+  // A 3-channel image's edges from the channel with the strongest gradient (cv::Canny on colour)
+  // instead of from its grey: a red part on a blue bin can have the bin's grey.
+  bool colour = false;
 };
 
 struct HoughParams {

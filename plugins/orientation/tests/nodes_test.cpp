@@ -120,6 +120,47 @@ TEST(OrientationNodes, AngleThenHeadThroughBothNodes) {
   EXPECT_EQ(metric_sum(h, "head_tail_known"), 2.0);
 }
 
+// The sim cell's red lighter on its blue bin: both grey 83 (BT.601). From the grey there is no
+// edge; colour_edges finds the long sides. box_margin_px: a box exactly on the part's outline
+// keeps its long sides only when grown; per-class lengths set eq. 4.2's bound; head_busier turns
+// the head of the labels it names (the half with more lines is their head).
+TEST(OrientationNodes, ColourEdgesMarginsClassLengthsAndBusierHeads) {
+  cv::Mat m(320, 320, CV_8UC3, cv::Scalar(140, 89, 51));                       // BGR: the bin
+  cv::rectangle(m, cv::Rect(60, 150, 200, 24), cv::Scalar(25, 25, 217), cv::FILLED);  // the lighter's body
+  for (int x = 240; x < 260; x += 4) cv::line(m, {x, 150}, {x, 173}, cv::Scalar(190, 190, 190), 2);  // its metal top
+  Image img = image(m);
+  img.encoding = "bgr8";
+  Detections dets;
+  dets.items = {detection({60, 150, 200, 24}, "lighter")};
+  dets.items[0].class_id = 1;
+  auto orient = [&](const std::string& params) {
+    testing::NodeRunner n("canny_hough_orientation", {GRASPFLOW_PLUGIN_DIR});
+    n.params(params).push<Image>("image", img, 1).push<Detections>("detections", dets, 1);
+    const auto r = n.run();
+    EXPECT_TRUE(r.ok) << r.error;
+    return n.outputs("detections").at(0).get<Detections>();
+  };
+  // 0.7 * 50 mm at 0.5 m with f 1200: 84 px; the box's own outline is cut by it without a margin.
+  const std::string base = "{object_length_m: 0.05, distance_m: 0.5";
+  EXPECT_EQ(orient(base + ", box_margin_px: 4}").items[0].rotated.size.area(), 0.0f) << "grey: no edge";
+  EXPECT_EQ(orient(base + ", colour_edges: true}").items[0].rotated.size.area(), 0.0f) << "no margin";
+  const Detections found = orient(base + ", colour_edges: true, box_margin_px: 4}");
+  ASSERT_GT(found.items[0].rotated.size.area(), 0.0f);
+  EXPECT_LT(std::abs(ori::axis_diff_deg(found.items[0].rotated.angle, 0)), 1.0);
+  // Class 1's length 0.3 m: eq. 4.2 asks 504 px, longer than the part: no orientation.
+  EXPECT_EQ(orient(base + ", colour_edges: true, box_margin_px: 4, object_lengths_m: [0.05, 0.3]}").items[0].rotated.size.area(),
+            0.0f);
+  // The head: the paper's rule says the busier half (the metal top, +x) is the tail.
+  auto head = [&](const std::string& params) {
+    testing::NodeRunner n("head_tail", {GRASPFLOW_PLUGIN_DIR});
+    n.params(params).push<Image>("image", img, 1).push<Detections>("detections", found, 1);
+    EXPECT_TRUE(n.run().ok);
+    return n.outputs("detections").at(0).get<Detections>().items[0].rotated.angle;
+  };
+  EXPECT_LT(std::abs(ori::wrap_dir_deg(head("{colour_edges: true}") - 180)), 2.0);
+  EXPECT_LT(std::abs(ori::wrap_dir_deg(head("{colour_edges: true, head_busier: [lighter]}"))), 2.0);
+}
+
 TEST(OrientationNodes, DepthGivesEq42ItsDistance) {
   const Scene s = scene();
   DepthImage depth;
