@@ -4,14 +4,16 @@ standing head down in the pattern, the lighter and the pen lying head to +x in t
 and over all bins, as a markdown table (docs/setups/binpick_ur10e.md).
 
   tools/binpick_runs.py [--build build] [--seeds 20] [--first-seed 1] [--frames 2000]
-                        [--set KEY=VALUE ...] [--out DIR]
+                        [--set KEY=VALUE ...] [--out DIR] [--tabulate]
 
 Each run: `graspflow run graphs/binpick_ur10e.yaml --set seed=S --set pose_jitter=0.03
 --set yaw_jitter=180 --set camera.count=FRAMES` (the scene's 8 parts, 6 screws, a lighter and a
 marker pen, moved by up to 3 cm and turned at random; 2000 frames at 5 Hz are 400 s of the
 cell), its report JSON and log kept under DIR. The table counts per bin the parts placed right,
 those placed wrong (head up, head the wrong way), the picks that closed on two parts and were
-dropped back, and the parts given up on the station (station_timeout).
+dropped back, the parts given up on the station (station_timeout), and whether the run went to
+its end or the cell stopped (an arm error: what was not placed by then counts as not placed).
+--tabulate prints the table of runs already under DIR without running them.
 """
 import argparse
 import json
@@ -24,31 +26,45 @@ HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def run(build, seed, frames, sets, out):
-    report = os.path.join(out, "bin_%02d.json" % seed)
+    """Runs one bin; its report JSON and log go under `out`."""
     cmd = [os.path.join(build, "bin", "graspflow"), "run", os.path.join(HERE, "graphs", "binpick_ur10e.yaml"),
-           "--report", report, "--set", "seed=%d" % seed, "--set", "pose_jitter=0.03", "--set", "yaw_jitter=180",
-           "--set", "camera.count=%d" % frames]
+           "--report", os.path.join(out, "bin_%02d.json" % seed), "--set", "seed=%d" % seed,
+           "--set", "pose_jitter=0.03", "--set", "yaw_jitter=180", "--set", "camera.count=%d" % frames]
     for s in sets:
         cmd += ["--set", s]
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     with open(os.path.join(out, "bin_%02d.log" % seed), "w") as f:
         f.write(p.stdout)
-    if p.returncode != 0:
-        tail = p.stdout.strip().splitlines()[-1] if p.stdout.strip() else "exit %d" % p.returncode
-        return None, tail
-    with open(report) as f:
-        metrics = json.load(f)["metrics"]
-    log = p.stdout
+        f.write("\nexit %d\n" % p.returncode)
+
+
+def summary(seed, out):
+    """One bin's counts from its files; `stopped` is the error that ended a run early (the parts
+    not placed by then count as not placed), None when it ran to its end."""
+    try:
+        with open(os.path.join(out, "bin_%02d.log" % seed)) as f:
+            log = f.read()
+        with open(os.path.join(out, "bin_%02d.json" % seed)) as f:
+            metrics = json.load(f)["metrics"]
+    except (OSError, ValueError, KeyError) as e:
+        return None, str(e)
+    if "parts" not in metrics:
+        return None, "no placement_outcome in the report"
+    errors = re.findall(r"^graspflow: error: .*?failed at timestamp (\d+): (.*)$", log, re.M)
+    stopped = None
+    if errors:
+        t, why = errors[-1]
+        stopped = "at %.1f s: %s" % (int(t) * 1e-9, why.split(";")[0].split(" within")[0])
     where = re.findall(r"^  (\S+): (placed, head down|placed, head UP|laid in the tray, head right|"
                        r"laid in the tray, head WRONG|not placed)", log, re.M)
     return {
         "parts": int(metrics["parts"]["mean"]),
         "right": int(metrics["parts_placed_head_down"]["mean"]),
-        "placed": int(metrics["parts_placed"]["mean"]),
         "dropped_back": log.count("not picked: the gripper closed at"),
         "timeouts": log.count("no target of the part on the station"),
         "not_placed": [part for part, state in where if state == "not placed"],
         "wrong": [part for part, state in where if state in ("placed, head UP", "laid in the tray, head WRONG")],
+        "stopped": stopped,
     }, None
 
 
@@ -60,27 +76,34 @@ def main():
     ap.add_argument("--frames", type=int, default=2000)
     ap.add_argument("--set", action="append", default=[], help="KEY=VALUE added to every run")
     ap.add_argument("--out", default="binpick_runs")
+    ap.add_argument("--tabulate", action="store_true", help="only print the table of the runs already under --out")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    rows, total, right, failed = [], 0, 0, 0
-    print("| bin (seed) | parts | placed right | placed wrong | not placed | two parts taken, dropped back | given up on the station |")
-    print("|---|---|---|---|---|---|---|")
+    total, right, stopped, missing = 0, 0, 0, 0
+    print("| bin (seed) | parts | placed right | placed wrong | not placed | two parts taken, dropped back | "
+          "given up on the station | run |")
+    print("|---|---|---|---|---|---|---|---|")
     sys.stdout.flush()
     for seed in range(a.first_seed, a.first_seed + a.seeds):
-        r, err = run(a.build, seed, a.frames, a.set, a.out)
+        if not a.tabulate:
+            run(a.build, seed, a.frames, a.set, a.out)
+        r, err = summary(seed, a.out)
         if r is None:
-            failed += 1
-            print("| %d | run failed: %s | | | | | |" % (seed, err))
+            missing += 1
+            print("| %d | no result: %s | | | | | | |" % (seed, err))
             continue
         total += r["parts"]
         right += r["right"]
-        print("| %d | %d | %d | %s | %s | %d | %d |" % (seed, r["parts"], r["right"], ", ".join(r["wrong"]) or "-",
-                                                      ", ".join(r["not_placed"]) or "-", r["dropped_back"], r["timeouts"]))
+        stopped += r["stopped"] is not None
+        print("| %d | %d | %d | %s | %s | %d | %d | %s |" %
+              (seed, r["parts"], r["right"], ", ".join(r["wrong"]) or "-", ", ".join(r["not_placed"]) or "-",
+               r["dropped_back"], r["timeouts"], "stopped " + r["stopped"] if r["stopped"] else "to its end"))
         sys.stdout.flush()
     if total:
-        print("\nover %d bins: %d of %d parts placed right (%.1f %%)%s" %
-              (a.seeds - failed, right, total, 100.0 * right / total, "; %d runs failed" % failed if failed else ""))
-    return 1 if failed else 0
+        print("\nover %d bins: %d of %d parts placed right (%.1f %%); %d runs stopped early%s" %
+              (a.seeds - missing, right, total, 100.0 * right / total, stopped,
+               "; %d without a result" % missing if missing else ""))
+    return 1 if missing else 0
 
 
 if __name__ == "__main__":

@@ -56,6 +56,12 @@ Contract DetectionsToGrasps::describe() {
                        "what a part with another detection in its jaws' sweep gets: ranked last, or skipped (no "
                        "target: the jaws would come down on another part)")
       .one_of({"last", "skip"});
+  c.param<std::vector<double>>("keep_in", std::vector<double>{},
+                               "areas in target_frame the jaws must come down in, 4 values each: x_min, y_min, x_max, "
+                               "y_max (a bin's inner floor: a part whose jaws' sweep reaches over a wall gets no target); "
+                               "empty: anywhere")
+      .check<std::vector<double>>([](const std::vector<double>& v) { return v.size() % 4 == 0; },
+                                  "needs 4 values per area");
   c.param<double>("jaw_length_m", 0.024, "a jaw's pad along the part's axis, m (OnRobot RG6: 24 mm)").range(0.001, 1);
   c.param<double>("jaw_thickness_m", 0.01, "a jaw's pad across the part's axis, m").range(0.001, 1);
   return c;
@@ -75,6 +81,12 @@ void DetectionsToGrasps::start(NodeContext& ctx) {
   min_score_ = p.get<double>("min_score");
   jaw_opening_ = p.get<double>("jaw_opening_m");
   skip_blocked_ = p.get<std::string>("blocked") == "skip";
+  keep_in_ = p.get<std::vector<double>>("keep_in");
+  for (std::size_t k = 0; k + 3 < keep_in_.size(); k += 4)
+    if (!(keep_in_[k] < keep_in_[k + 2] && keep_in_[k + 1] < keep_in_[k + 3]))
+      throw std::invalid_argument("parameter 'keep_in': area " + std::to_string(k / 4) + " needs x_min < x_max and y_min < y_max");
+  if (!keep_in_.empty() && !(jaw_opening_ > 0))
+    throw std::invalid_argument("parameter 'keep_in' needs 'jaw_opening_m' (the jaws' sweep it checks)");
   jaw_length_ = p.get<double>("jaw_length_m");
   jaw_thickness_ = p.get<double>("jaw_thickness_m");
 }
@@ -111,6 +123,23 @@ bool DetectionsToGrasps::jaws_blocked(const Detections& dets, std::size_t i, con
   return false;
 }
 
+// The corners of the jaws' sweep (jaw_length_m along the part, the opening and both jaws across)
+// in target_frame, all inside one keep_in area.
+bool DetectionsToGrasps::jaws_inside(const GraspTarget& t) const {
+  const Eigen::Vector3d c = t.pose.translation(), x = t.pose.linear().col(0), y = t.pose.linear().col(1);
+  const double a = jaw_length_ / 2, b = jaw_opening_ / 2 + jaw_thickness_;
+  for (std::size_t k = 0; k + 3 < keep_in_.size(); k += 4) {
+    bool in = true;
+    for (const double sa : {-a, a})
+      for (const double sb : {-b, b}) {
+        const Eigen::Vector3d q = c + sa * x + sb * y;
+        in = in && q.x() >= keep_in_[k] && q.x() <= keep_in_[k + 2] && q.y() >= keep_in_[k + 1] && q.y() <= keep_in_[k + 3];
+      }
+    if (in) return true;
+  }
+  return false;
+}
+
 void DetectionsToGrasps::process(NodeContext& ctx) {
   const auto& dets = ctx.in<Detections>("detections");
   const auto& img = ctx.in<Image>("image");
@@ -141,7 +170,7 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
     double distance;
     bool blocked;
   };
-  int blocked = 0;
+  int blocked = 0, outside = 0;
   std::vector<Ranked> ranked;
   for (std::size_t i = 0; i < dets.items.size(); ++i) {
     const Detection& d = dets.items[i];
@@ -156,6 +185,10 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
       const bool jaws = jaw_opening_ > 0 && jaws_blocked(dets, i, *g.target, K, *T);
       blocked += jaws;
       if (jaws && skip_blocked_) continue;
+      if (!keep_in_.empty() && !jaws_inside(*g.target)) {
+        ++outside;
+        continue;
+      }
       ranked.push_back(
           {std::move(*g.target), std::isfinite(z) && z > 0 ? z : std::numeric_limits<double>::infinity(), jaws});
     }
@@ -169,6 +202,7 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
   for (auto& r : ranked) out.targets.push_back(std::move(r.target));
   ctx.record("grasp_targets", static_cast<double>(out.targets.size()));
   if (jaw_opening_ > 0) ctx.record("grasp_targets_blocked", blocked);
+  if (!keep_in_.empty()) ctx.record("grasp_targets_outside", outside);
   ctx.emit("targets", std::move(out));
 }
 

@@ -215,6 +215,20 @@ TEST(DetectionsToGrasps, PartsWithAnotherWhereAJawGoesComeLast) {
   prepare(K, {screw(K, a, 0.0), screw(K, b, 0.0), screw(K, alone, 0.0)});
   ASSERT_TRUE(run(false).result.ok);
   EXPECT_EQ(g_out.at(0).targets.at(0).object_id, "screw_0");
+  // keep_in: the bin's inner floor x 0.42-0.78, y -0.38 to -0.12 (the jaws reach 30 mm across the
+  // part, 12 mm along it): a screw 20 mm from the -x wall lying along it (the jaws towards the
+  // wall) and one 20 mm from the +y wall lying along that one get no target; one in the middle
+  // does; an area without x_min < x_max is an error, and so is keep_in without jaw_opening_m.
+  prepare(K, {screw(K, {0.44, -0.25, 0.014}, M_PI / 2), screw(K, {0.52, -0.25, 0.014}, 0.0),
+              screw(K, {0.60, -0.14, 0.014}, 0.0)});
+  r = run(false, {"grasps.jaw_opening_m=0.04", "grasps.keep_in=[0.42, -0.38, 0.78, -0.12]"});
+  ASSERT_TRUE(r.result.ok) << r.result.error;
+  ASSERT_EQ(g_out.at(0).targets.size(), 1u);
+  EXPECT_EQ(g_out[0].targets[0].object_id, "screw_1");
+  EXPECT_EQ(r.result.report.metrics.at("grasp_targets_outside").mean, 2.0);
+  EXPECT_FALSE(run(false, {"grasps.jaw_opening_m=0.04", "grasps.keep_in=[0.78, -0.38, 0.42, -0.12]"}).result.ok);
+  EXPECT_FALSE(run(false, {"grasps.keep_in=[0.42, -0.38, 0.78, -0.12]"}).result.ok);  // needs jaw_opening_m
+  prepare(K, {screw(K, a, 0.0), screw(K, b, 0.0), screw(K, alone, 0.0)});
   // blocked: skip leaves only the part alone.
   ASSERT_TRUE(run(false, {"grasps.jaw_opening_m=0.04", "grasps.blocked=skip"}).result.ok);
   ASSERT_EQ(g_out.at(0).targets.size(), 1u);
