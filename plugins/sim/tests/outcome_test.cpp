@@ -139,3 +139,37 @@ TEST(PlacementOutcome, CountsPartsStandingInTheSlotsAndWhichWayUp) {
   EXPECT_FALSE(e.ok);
   EXPECT_NE(e.error.find("parameter 'slot_prefix'"), std::string::npos) << e.error;
 }
+
+// The tray's lanes (lane_0 at (0.55, 0.35), lane_1 at (0.55, 0.40), top at z = 0.81): the lighter
+// lying flat in lane 0 with its head towards +x is placed right, the pen in lane 1 with its head
+// towards -x is placed the wrong way, and the pen standing on end in lane 1 is not placed at all.
+TEST(PlacementOutcome, CountsPartsLyingInTheTraysLanesAndWhichWayTheirHeadPoints) {
+  auto world = std::make_shared<graspflow::sim::World>(sim_test::scene("binpick_ur10e.xml"));
+  pose_part(*world, "obj_lighter", {0.55, 0.35, 0.81 + 0.0066}, Eigen::Vector3d::UnitX());
+  pose_part(*world, "obj_marker", {0.555, 0.40, 0.81 + 0.0096}, -Eigen::Vector3d::UnitX());
+  world->advance(0.05);
+  auto runner = sim_test::plugin_node("placement_outcome");
+  runner.resource("world", world);
+  runner.push<gf::ArmState>("state", gf::ArmState{}, 0);
+  const auto r = runner.run();
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(metric(r, "parts_placed"), 2);
+  EXPECT_EQ(metric(r, "parts_placed_head_down"), 1);
+  bool right = false, wrong = false;
+  for (const auto& l : runner.logs()) {
+    right |= l.message.find("lighter: laid in the tray, head right") != std::string::npos;
+    wrong |= l.message.find("marker: laid in the tray, head WRONG") != std::string::npos;
+  }
+  EXPECT_TRUE(right);
+  EXPECT_TRUE(wrong);
+
+  auto standing = std::make_shared<graspflow::sim::World>(sim_test::scene("binpick_ur10e.xml"));
+  pose_part(*standing, "obj_marker", {0.55, 0.40, 0.81 + 0.066}, Eigen::Vector3d::UnitZ());
+  standing->advance(0.002);
+  auto upright = sim_test::plugin_node("placement_outcome");
+  upright.resource("world", standing);
+  upright.push<gf::ArmState>("state", gf::ArmState{}, 0);
+  const auto u = upright.run();
+  ASSERT_TRUE(u.ok) << u.error;
+  EXPECT_EQ(metric(u, "parts_placed"), 0);
+}
