@@ -12,10 +12,12 @@ resources:
   # 0.045-0.055 all stand in plugins/sim/tests/sim_binpick_test.cpp). Closed more than 4 mm wider
   # than the part (two screws side by side): put back, and the next frame decides again. 5 s on the
   # station without a target: the part goes back into the bin. The lighter and the pen fit no
-  # socket: they are laid down in the tray's lanes, head towards +x.
+  # socket: they are laid down in the tray's lanes, head towards +x. The jaws open 1 cm wider than
+  # the part (at least 18 mm): a 40 mm opening came down on a neighbour in most of a full bin.
   pick: {type: station_pick, params: {mode: "${mode}", station_release_height: 0.006, place_grasp_offset: 0.015,
                                       place_height: 0.05, held_width_tolerance: 0.004, station_timeout: 5,
-                                      flat_labels: [lighter, marker], tray_origin: [0.55, 0.35, 0.01]}}
+                                      flat_labels: [lighter, marker], tray_origin: [0.55, 0.35, 0.01],
+                                      open_width: 0.018}}
 nodes:
   # max_age 0: the camera streams while the arm moves; station_pick itself ignores every frame
   # taken before its last motion ended (arm_stale in the report).

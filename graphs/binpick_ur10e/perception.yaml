@@ -19,12 +19,13 @@ nodes:
   # Parts: screw (shank 8 mm, head 13 mm), lighter (25 x 13 mm), marker (19 mm); their axes lie
   # 5, 6.5 and 9 mm above the floor, the bin floor at z = 0.01 m in base_link. Widths where the
   # jaws hold them (the screw at its shank): the strategy compares the closed width with them.
-  # Parts with another part under or between the jaws of the 40 mm opening are not picked, nor parts
+  # Parts with another part under or between the jaws (opened 1 cm wider than the part, at least
+  # 18 mm: the strategy's open_width) are not picked, nor parts
   # whose jaws would reach over the bin's walls (keep_in: the bin's inner floor, the station plate;
   # a jaw that came down on the wall stalled the arm).
   to_grasps: {type: detections_to_grasps, params: {surface_z: 0.01, heights: [0.005, 0.0065, 0.009],
                                                    widths: [0.008, 0.025, 0.019], width_margin: 0, max_width: 0.16,
-                                                   jaw_opening_m: 0.04, blocked: skip,
+                                                   jaw_opening_m: 0.018, blocked: skip,
                                                    keep_in: [0.42, -0.38, 0.78, -0.12, 0.52, 0.04, 0.68, 0.20]}}
 edges:
   - camera.image -> detector.image

@@ -307,7 +307,9 @@ PickResult StationPick::clear_station(PickCell& cell) {
   PickResult out;
   StepPlanner plan(arm, arm.joint_state().q, cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
   try {
-    const GripperCommand open{cfg_.open_width, cfg_.gripper_speed, cfg_.gripper_force};
+    // As wide as for the pick that brought it there.
+    const double width = std::min(gl.max_width, std::max(cfg_.open_width, station_width_ + cfg_.open_margin));
+    const GripperCommand open{width, cfg_.gripper_speed, cfg_.gripper_force};
     plan.move_to("to_station", station_over_q_);
     plan.grip("open", open, gl);
     const CartesianPath down = plan_cartesian(arm.ik(), plan.state(), station_release_pose(), cfg_.path);
@@ -626,8 +628,10 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
                   "lost the part on the way to the station; back at the bin shot pose");
   }
   if (!all(*onward)) return stopped();
-  if (to_station)
+  if (to_station) {
+    station_width_ = target.width;
     return finish(PickResult::Status::Running, Phase::Station, "on the station, waiting for its re-detection");
+  }
   const std::string where = "slot " + std::to_string(slot) + " (row " + std::to_string(slot / cfg_.cols) + ", col " +
                             std::to_string(slot % cfg_.cols) + ")";
   if (!out.holding)

@@ -142,6 +142,7 @@ class StationPick : public PickStrategy {
   Phase phase_ = Phase::Start;
   int slot_ = 0;
   int lane_ = 0;
+  double station_width_ = 0;  // the width of the part set down on the station
   JointVector bin_shot_q_, station_shot_q_;
   JointVector station_over_q_;              // over the station's release pose
   std::vector<JointVector> slot_over_q_;    // over each slot's release pose

@@ -48,7 +48,8 @@ Contract DetectionsToGrasps::describe() {
   c.param<double>("max_width", 0.16, "widest opening (OnRobot RG6: 160 mm); wider parts get no target").range(0, 10);
   c.param<double>("min_score", 0.0, "detections scored lower get no target").range(0, 1);
   c.param<double>("jaw_opening_m", 0.0,
-                  "the gripper's opening at the pick, m; > 0: a part with another detection in what the jaws sweep "
+                  "the gripper's smallest opening at the pick, m (it opens to at least the part's width + "
+                  "jaw_margin_m); > 0: a part with another detection in what the jaws sweep "
                   "(jaw_length_m along its axis; the opening and both jaws across) is ranked after the parts with "
                   "clear jaws (it would be closed on too, or lie under a jaw); 0: not checked")
       .range(0, 1);
@@ -62,6 +63,8 @@ Contract DetectionsToGrasps::describe() {
                                "empty: anywhere")
       .check<std::vector<double>>([](const std::vector<double>& v) { return v.size() % 4 == 0; },
                                   "needs 4 values per area");
+  c.param<double>("jaw_margin_m", 0.01, "m the gripper opens wider than the part (station_pick's open_margin)")
+      .range(0, 1);
   c.param<double>("jaw_length_m", 0.024, "a jaw's pad along the part's axis, m (OnRobot RG6: 24 mm)").range(0.001, 1);
   c.param<double>("jaw_thickness_m", 0.01, "a jaw's pad across the part's axis, m").range(0.001, 1);
   return c;
@@ -80,6 +83,7 @@ void DetectionsToGrasps::start(NodeContext& ctx) {
   grasp_.max_width = p.get<double>("max_width");
   min_score_ = p.get<double>("min_score");
   jaw_opening_ = p.get<double>("jaw_opening_m");
+  jaw_margin_ = p.get<double>("jaw_margin_m");
   skip_blocked_ = p.get<std::string>("blocked") == "skip";
   keep_in_ = p.get<std::vector<double>>("keep_in");
   for (std::size_t k = 0; k + 3 < keep_in_.size(); k += 4)
@@ -111,9 +115,10 @@ bool DetectionsToGrasps::jaws_blocked(const Detections& dets, std::size_t i, con
   const double z = (target_T_camera.inverse() * t.pose.translation()).z();
   if (!(z > 0)) return false;
   const double px_per_m = 0.5 * (K.fx + K.fy) / z;
+  const double opening = std::max(jaw_opening_, t.width + jaw_margin_);
   const cv::RotatedRect swept(d.rotated.center,
                               cv::Size2f(static_cast<float>(jaw_length_ * px_per_m),
-                                         static_cast<float>((jaw_opening_ + 2 * jaw_thickness_) * px_per_m)),
+                                         static_cast<float>((opening + 2 * jaw_thickness_) * px_per_m)),
                               d.rotated.angle);
   for (std::size_t j = 0; j < dets.items.size(); ++j) {
     if (j == i) continue;
@@ -127,7 +132,7 @@ bool DetectionsToGrasps::jaws_blocked(const Detections& dets, std::size_t i, con
 // in target_frame, all inside one keep_in area.
 bool DetectionsToGrasps::jaws_inside(const GraspTarget& t) const {
   const Eigen::Vector3d c = t.pose.translation(), x = t.pose.linear().col(0), y = t.pose.linear().col(1);
-  const double a = jaw_length_ / 2, b = jaw_opening_ / 2 + jaw_thickness_;
+  const double a = jaw_length_ / 2, b = std::max(jaw_opening_, t.width + jaw_margin_) / 2 + jaw_thickness_;
   for (std::size_t k = 0; k + 3 < keep_in_.size(); k += 4) {
     bool in = true;
     for (const double sa : {-a, a})

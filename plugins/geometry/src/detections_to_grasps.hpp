@@ -24,7 +24,7 @@ class DetectionsToGrasps : public Node {
 
   std::string target_frame_, camera_frame_;
   PartGraspParams grasp_;
-  double min_score_ = 0, jaw_opening_ = 0, jaw_length_ = 0.024, jaw_thickness_ = 0.01;
+  double min_score_ = 0, jaw_opening_ = 0, jaw_margin_ = 0.01, jaw_length_ = 0.024, jaw_thickness_ = 0.01;
   bool skip_blocked_ = false;
   std::vector<double> keep_in_;
   OnceLog log_;
