@@ -14,10 +14,12 @@ resources:
   # station without a target: the part goes back into the bin. The lighter and the pen fit no
   # socket: they are laid down in the tray's lanes, head towards +x. The jaws open 1 cm wider than
   # the part (at least 18 mm): a 40 mm opening came down on a neighbour in most of a full bin.
+  # What goes back into the bin is dropped 5 cm above its floor (from 14 cm screws sank into the
+  # 1 cm floor and stuck there).
   pick: {type: station_pick, params: {mode: "${mode}", station_release_height: 0.006, place_grasp_offset: 0.015,
                                       place_height: 0.05, held_width_tolerance: 0.004, station_timeout: 5,
                                       flat_labels: [lighter, marker], tray_origin: [0.55, 0.35, 0.01],
-                                      open_width: 0.018}}
+                                      open_width: 0.018, bin_drop_height: 0.06}}
 nodes:
   # max_age 0: the camera streams while the arm moves; station_pick itself ignores every frame
   # taken before its last motion ended (arm_stale in the report).
