@@ -169,6 +169,7 @@ ori::CannyParams read_canny(const gf::Params& p) {
   c.low = p.get<double>("canny_low");
   c.high = p.get<double>("canny_high");
   c.blur_kernel = p.get<int>("blur_kernel");
+  c.colour = p.get<bool>("colour_edges");
   return c;
 }
 
@@ -207,6 +208,7 @@ class PlainChain {
     orient_.outlier_deg = p.get<double>("outlier_deg");
     orient_.picking = p.get<std::string>("picking_point") == "box_centre" ? ori::PickingPoint::BoxCentre : ori::PickingPoint::Lines;
     length_m_ = p.get<double>("object_length_m"), factor_ = p.get<double>("length_factor");
+    lengths_m_ = p.get<std::vector<double>>("object_lengths_m"), margin_px_ = p.get<double>("box_margin_px");
     pixel_size_ = p.get<double>("pixel_size"), distance_m_ = p.get<double>("distance_m");
     fixed_min_px_ = p.get<double>("min_line_length_px");
     const gf::Params& h = node_of(g, "headtail").params;
@@ -215,6 +217,7 @@ class PlainChain {
     head_.hough.threshold = h.get<int>("hough_threshold");
     head_.hough.min_length_px = h.get<double>("min_line_length_px");
     head_.hough.max_line_gap_px = h.get<double>("max_line_gap_px");
+    head_busier_ = h.get<std::vector<std::string>>("head_busier");
     const gf::Params& t = node_of(g, "to_grasps").params;
     target_frame_ = t.get<std::string>("target_frame"), camera_frame_ = t.get<std::string>("camera_frame");
     grasp_.surface_z = t.get<double>("surface_z");
@@ -222,6 +225,15 @@ class PlainChain {
     grasp_.default_height = t.get<double>("default_height"), grasp_.default_width = t.get<double>("default_width");
     grasp_.width_margin = t.get<double>("width_margin"), grasp_.max_width = t.get<double>("max_width");
     min_score_ = t.get<double>("min_score");
+    jaws_.opening = t.get<double>("jaw_opening_m"), jaws_.margin = t.get<double>("jaw_margin_m");
+    jaws_.length = t.get<double>("jaw_length_m"), jaws_.thickness = t.get<double>("jaw_thickness_m");
+    skip_blocked_ = t.get<std::string>("blocked") == "skip", keep_in_ = t.get<std::vector<double>>("keep_in");
+  }
+
+  // The nodes' edge source: the colour image with colour_edges, else its grey.
+  static cv::Mat edge_source(const gf::Image& img, const ori::CannyParams& c) {
+    if (c.colour && img.mat.type() == CV_8UC3) return img.mat;
+    return ori::gray_of(img);
   }
 
   // One decision; stage_s[k] += the seconds of step k.
@@ -241,15 +253,21 @@ class PlainChain {
     // canny_hough_orientation
     const gf::CameraModel& cam = *img.camera;
     {
-      const cv::Mat gray = ori::gray_of(img);
-      if (dets.image_size.area() == 0) dets.image_size = gray.size();
+      const cv::Mat src = edge_source(img, orient_.canny);
+      if (dets.image_size.area() == 0) dets.image_size = src.size();
       for (auto& d : dets.items) {
         d.rotated = cv::RotatedRect();
         ori::OrientationParams p = orient_;
+        const double length = d.class_id >= 0 && std::size_t(d.class_id) < lengths_m_.size() ? lengths_m_[std::size_t(d.class_id)]
+                                                                                              : length_m_;
         p.hough.min_length_px = fixed_min_px_ > 0    ? fixed_min_px_
-                                : pixel_size_ > 0 ? ori::min_line_length_px(length_m_, pixel_size_, distance_m_, factor_)
-                                                  : ori::min_line_length_px_from_focal(length_m_, 0.5 * (cam.fx + cam.fy), distance_m_, factor_);
-        const ori::Orientation o = ori::estimate_orientation(gray, ori::search_box(d), p);
+                                : pixel_size_ > 0 ? ori::min_line_length_px(length, pixel_size_, distance_m_, factor_)
+                                                  : ori::min_line_length_px_from_focal(length, 0.5 * (cam.fx + cam.fy), distance_m_, factor_);
+        cv::Rect2d box = ori::search_box(d);
+        if (margin_px_ > 0 && box.area() > 0)
+          box = cv::Rect2d(box.x - margin_px_, box.y - margin_px_, box.width + 2 * margin_px_, box.height + 2 * margin_px_) &
+                cv::Rect2d(0, 0, src.cols, src.rows);
+        const ori::Orientation o = ori::estimate_orientation(src, box, p);
         if (!o.found) continue;
         ++out.oriented;
         d.rotated = cv::RotatedRect(cv::Point2f(o.axis.picking_point),
@@ -259,27 +277,35 @@ class PlainChain {
     lap(1);
     // head_tail
     {
-      const cv::Mat gray = ori::gray_of(img);
+      const cv::Mat src = edge_source(img, head_.canny);
       for (auto& d : dets.items) {
         if (!(d.rotated.size.width > 0 && d.rotated.size.height > 0)) continue;
-        const ori::HeadTail h = ori::head_tail(gray, ori::search_box(d), d.rotated.angle, head_);
+        const ori::HeadTail h = ori::head_tail(src, ori::search_box(d), d.rotated.angle, head_);
         if (!h.known) continue;
         ++out.heads;
-        d.rotated.angle = float(h.head_deg);
+        const bool busier = std::find(head_busier_.begin(), head_busier_.end(), d.label) != head_busier_.end();
+        d.rotated.angle = float(busier ? (h.head_deg > 0 ? h.head_deg - 180 : h.head_deg + 180) : h.head_deg);
       }
     }
     lap(2);
     // detections_to_grasps (one shot: the predefined height, no measured depth)
     const auto T = frames_.find(target_frame_, camera_frame_.empty() ? img.frame_id : camera_frame_, ts);
-    gf::GraspTargets targets;
+    gf::GraspTargets targets, blocked_last;
     targets.frame_id = target_frame_;
     for (std::size_t i = 0; T && i < dets.items.size(); ++i) {
       if (dets.items[i].score < min_score_) continue;
       auto g = gf::geometry::part_grasp(dets.items[i], i, cam, *T, std::numeric_limits<double>::quiet_NaN(), grasp_);
-      if (g.target) targets.targets.push_back(std::move(*g.target));
+      if (!g.target) continue;
+      // The jaws' sweep: skipped (blocked: skip) or last; over a keep_in area's edge: skipped.
+      const bool blocked = jaws_.opening > 0 && gf::geometry::jaws_blocked(dets, i, *g.target, cam, *T, jaws_);
+      if (blocked && skip_blocked_) continue;
+      if (!keep_in_.empty() && !gf::geometry::jaws_inside(*g.target, keep_in_, jaws_)) continue;
+      (blocked ? blocked_last : targets).targets.push_back(std::move(*g.target));
     }
-    std::stable_sort(targets.targets.begin(), targets.targets.end(),
-                     [](const gf::GraspTarget& a, const gf::GraspTarget& b) { return a.score > b.score; });
+    auto by_score = [](const gf::GraspTarget& a, const gf::GraspTarget& b) { return a.score > b.score; };
+    std::stable_sort(targets.targets.begin(), targets.targets.end(), by_score);
+    std::stable_sort(blocked_last.targets.begin(), blocked_last.targets.end(), by_score);
+    for (auto& t : blocked_last.targets) targets.targets.push_back(std::move(t));
     out.targets = int(targets.targets.size());
     lap(3);
     return out;
@@ -289,8 +315,12 @@ class PlainChain {
   gf::FrameTree frames_;
   std::unique_ptr<gf::yolo::Detector> detector_;
   ori::OrientationParams orient_;
-  double length_m_ = 0, factor_ = 0.7, pixel_size_ = 0, distance_m_ = 0.5, fixed_min_px_ = 0;
+  double length_m_ = 0, factor_ = 0.7, pixel_size_ = 0, distance_m_ = 0.5, fixed_min_px_ = 0, margin_px_ = 0;
+  std::vector<double> lengths_m_, keep_in_;
   ori::HeadTailParams head_;
+  std::vector<std::string> head_busier_;
+  gf::geometry::JawParams jaws_;
+  bool skip_blocked_ = false;
   std::string target_frame_, camera_frame_;
   gf::geometry::PartGraspParams grasp_;
   double min_score_ = 0;

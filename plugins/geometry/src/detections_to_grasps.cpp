@@ -14,7 +14,6 @@
 // across the part. A parallel gripper does not care about x's sign; the station strategy does.
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 
 #include "detections_to_grasps.hpp"
 #include "graspflow/types/image.hpp"
@@ -82,67 +81,17 @@ void DetectionsToGrasps::start(NodeContext& ctx) {
   grasp_.width_margin = p.get<double>("width_margin");
   grasp_.max_width = p.get<double>("max_width");
   min_score_ = p.get<double>("min_score");
-  jaw_opening_ = p.get<double>("jaw_opening_m");
-  jaw_margin_ = p.get<double>("jaw_margin_m");
+  jaws_.opening = p.get<double>("jaw_opening_m");
+  jaws_.margin = p.get<double>("jaw_margin_m");
   skip_blocked_ = p.get<std::string>("blocked") == "skip";
   keep_in_ = p.get<std::vector<double>>("keep_in");
   for (std::size_t k = 0; k + 3 < keep_in_.size(); k += 4)
     if (!(keep_in_[k] < keep_in_[k + 2] && keep_in_[k + 1] < keep_in_[k + 3]))
       throw std::invalid_argument("parameter 'keep_in': area " + std::to_string(k / 4) + " needs x_min < x_max and y_min < y_max");
-  if (!keep_in_.empty() && !(jaw_opening_ > 0))
+  if (!keep_in_.empty() && !(jaws_.opening > 0))
     throw std::invalid_argument("parameter 'keep_in' needs 'jaw_opening_m' (the jaws' sweep it checks)");
-  jaw_length_ = p.get<double>("jaw_length_m");
-  jaw_thickness_ = p.get<double>("jaw_thickness_m");
-}
-
-namespace {
-
-// A detection's extent in the image: its rotated rect where orientation gave one, else its box.
-cv::RotatedRect extent(const Detection& d) {
-  if (d.rotated.size.width > 0 && d.rotated.size.height > 0) return d.rotated;
-  return {cv::Point2f(static_cast<float>(d.box.x + d.box.width / 2), static_cast<float>(d.box.y + d.box.height / 2)),
-          cv::Size2f(static_cast<float>(d.box.width), static_cast<float>(d.box.height)), 0.f};
-}
-
-}  // namespace
-
-// What the jaws sweep at detection i: jaw_length_m along the part's axis, the opening and both
-// jaws across it (in pixels at the part's distance), against the other detections' extents: a
-// part there is either under a jaw or closed on with this one.
-bool DetectionsToGrasps::jaws_blocked(const Detections& dets, std::size_t i, const GraspTarget& t, const CameraModel& K,
-                                      const Eigen::Isometry3d& target_T_camera) const {
-  const Detection& d = dets.items[i];
-  const double z = (target_T_camera.inverse() * t.pose.translation()).z();
-  if (!(z > 0)) return false;
-  const double px_per_m = 0.5 * (K.fx + K.fy) / z;
-  const double opening = std::max(jaw_opening_, t.width + jaw_margin_);
-  const cv::RotatedRect swept(d.rotated.center,
-                              cv::Size2f(static_cast<float>(jaw_length_ * px_per_m),
-                                         static_cast<float>((opening + 2 * jaw_thickness_) * px_per_m)),
-                              d.rotated.angle);
-  for (std::size_t j = 0; j < dets.items.size(); ++j) {
-    if (j == i) continue;
-    std::vector<cv::Point2f> overlap;
-    if (cv::rotatedRectangleIntersection(swept, extent(dets.items[j]), overlap) != cv::INTERSECT_NONE) return true;
-  }
-  return false;
-}
-
-// The corners of the jaws' sweep (jaw_length_m along the part, the opening and both jaws across)
-// in target_frame, all inside one keep_in area.
-bool DetectionsToGrasps::jaws_inside(const GraspTarget& t) const {
-  const Eigen::Vector3d c = t.pose.translation(), x = t.pose.linear().col(0), y = t.pose.linear().col(1);
-  const double a = jaw_length_ / 2, b = std::max(jaw_opening_, t.width + jaw_margin_) / 2 + jaw_thickness_;
-  for (std::size_t k = 0; k + 3 < keep_in_.size(); k += 4) {
-    bool in = true;
-    for (const double sa : {-a, a})
-      for (const double sb : {-b, b}) {
-        const Eigen::Vector3d q = c + sa * x + sb * y;
-        in = in && q.x() >= keep_in_[k] && q.x() <= keep_in_[k + 2] && q.y() >= keep_in_[k + 1] && q.y() <= keep_in_[k + 3];
-      }
-    if (in) return true;
-  }
-  return false;
+  jaws_.length = p.get<double>("jaw_length_m");
+  jaws_.thickness = p.get<double>("jaw_thickness_m");
 }
 
 void DetectionsToGrasps::process(NodeContext& ctx) {
@@ -187,10 +136,10 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
     if (g.failure == PartGrasp::Failure::TooWide && log_.first("wide " + d.label))
       ctx.log(LogLevel::Warn, "'" + d.label + "' needs " + std::to_string(g.width) + " m, wider than max_width: not picked");
     if (g.target) {
-      const bool jaws = jaw_opening_ > 0 && jaws_blocked(dets, i, *g.target, K, *T);
+      const bool jaws = jaws_.opening > 0 && jaws_blocked(dets, i, *g.target, K, *T, jaws_);
       blocked += jaws;
       if (jaws && skip_blocked_) continue;
-      if (!keep_in_.empty() && !jaws_inside(*g.target)) {
+      if (!keep_in_.empty() && !jaws_inside(*g.target, keep_in_, jaws_)) {
         ++outside;
         continue;
       }
@@ -206,7 +155,7 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
   });
   for (auto& r : ranked) out.targets.push_back(std::move(r.target));
   ctx.record("grasp_targets", static_cast<double>(out.targets.size()));
-  if (jaw_opening_ > 0) ctx.record("grasp_targets_blocked", blocked);
+  if (jaws_.opening > 0) ctx.record("grasp_targets_blocked", blocked);
   if (!keep_in_.empty()) ctx.record("grasp_targets_outside", outside);
   ctx.emit("targets", std::move(out));
 }

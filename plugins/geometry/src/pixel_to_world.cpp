@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace graspflow::geometry {
@@ -164,6 +165,56 @@ std::optional<GraspTarget> top_grasp(const std::string& id, const Eigen::Vector3
   t.width = width;
   t.score = score;
   return t;
+}
+
+namespace {
+
+// A detection's extent in the image: its rotated rect where orientation gave one, else its box.
+cv::RotatedRect extent(const Detection& d) {
+  if (d.rotated.size.width > 0 && d.rotated.size.height > 0) return d.rotated;
+  return {cv::Point2f(static_cast<float>(d.box.x + d.box.width / 2), static_cast<float>(d.box.y + d.box.height / 2)),
+          cv::Size2f(static_cast<float>(d.box.width), static_cast<float>(d.box.height)), 0.f};
+}
+
+}  // namespace
+
+// What the jaws sweep at detection i: jaw_length_m along the part's axis, the opening and both
+// jaws across it (in pixels at the part's distance), against the other detections' extents: a
+// part there is either under a jaw or closed on with this one.
+bool jaws_blocked(const Detections& dets, std::size_t i, const GraspTarget& t, const CameraModel& K,
+                  const Eigen::Isometry3d& target_T_camera, const JawParams& jaws) {
+  const Detection& d = dets.items[i];
+  const double z = (target_T_camera.inverse() * t.pose.translation()).z();
+  if (!(z > 0)) return false;
+  const double px_per_m = 0.5 * (K.fx + K.fy) / z;
+  const double opening = jaws.opening_for(t.width);
+  const cv::RotatedRect swept(d.rotated.center,
+                              cv::Size2f(static_cast<float>(jaws.length * px_per_m),
+                                         static_cast<float>((opening + 2 * jaws.thickness) * px_per_m)),
+                              d.rotated.angle);
+  for (std::size_t j = 0; j < dets.items.size(); ++j) {
+    if (j == i) continue;
+    std::vector<cv::Point2f> overlap;
+    if (cv::rotatedRectangleIntersection(swept, extent(dets.items[j]), overlap) != cv::INTERSECT_NONE) return true;
+  }
+  return false;
+}
+
+// The corners of the jaws' sweep (jaw_length_m along the part, the opening and both jaws across)
+// in target_frame, all inside one keep_in area.
+bool jaws_inside(const GraspTarget& t, const std::vector<double>& areas, const JawParams& jaws) {
+  const Eigen::Vector3d c = t.pose.translation(), x = t.pose.linear().col(0), y = t.pose.linear().col(1);
+  const double a = jaws.length / 2, b = jaws.opening_for(t.width) / 2 + jaws.thickness;
+  for (std::size_t k = 0; k + 3 < areas.size(); k += 4) {
+    bool in = true;
+    for (const double sa : {-a, a})
+      for (const double sb : {-b, b}) {
+        const Eigen::Vector3d q = c + sa * x + sb * y;
+        in = in && q.x() >= areas[k] && q.x() <= areas[k + 2] && q.y() >= areas[k + 1] && q.y() <= areas[k + 3];
+      }
+    if (in) return true;
+  }
+  return false;
 }
 
 }  // namespace graspflow::geometry

@@ -3,6 +3,8 @@
 // Free functions, so that the node, the tests and other plugins share one implementation.
 #pragma once
 
+#include <algorithm>
+
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -70,6 +72,21 @@ struct PartGrasp {
 };
 PartGrasp part_grasp(const Detection& d, std::size_t index, const CameraModel& K,
                      const Eigen::Isometry3d& target_T_camera, double depth, const PartGraspParams& p);
+
+// A two-finger gripper's jaws at a part's grasp: the opening is at least `opening` and at least the
+// part's width + `margin`; each jaw's pad is `length` along the part and `thickness` across.
+struct JawParams {
+  double opening = 0, margin = 0.01, length = 0.024, thickness = 0.01;  // m
+  double opening_for(double width) const { return std::max(opening, width + margin); }
+};
+// Whether another detection of `dets` (its rotated rect, else its box) lies in what the jaws sweep
+// at detection i's grasp `t` (the opening and both jaws across the axis, a pad's length along it),
+// in pixels at the grasp's distance from the camera.
+bool jaws_blocked(const Detections& dets, std::size_t i, const GraspTarget& t, const CameraModel& K,
+                  const Eigen::Isometry3d& target_T_camera, const JawParams& jaws);
+// Whether the corners of that sweep (target frame) all lie in one of `areas` (x_min, y_min, x_max,
+// y_max each).
+bool jaws_inside(const GraspTarget& t, const std::vector<double>& areas, const JawParams& jaws);
 
 // Log lines said once each: the same warning every frame would drown the log.
 class OnceLog {
