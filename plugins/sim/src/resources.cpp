@@ -23,6 +23,9 @@ Contract SimWorldResource::describe() {
   c.param<std::int64_t>("seed", 0, "seed of the randomisation below (same seed, same world)").at_least(0);
   c.param<double>("pose_jitter", 0.0, "randomisation: +- metres added to free objects' x and y").at_least(0);
   c.param<double>("yaw_jitter", 0.0, "randomisation: +- degrees of free objects' rotation about z").range(0, 180);
+  c.param<bool>("keep_apart", false,
+                "the pose jitter redraws an object that would go into one drawn before it or into the scenery (up to "
+                "50 draws; changes the draws of the seeds that overlap)");
   c.param<double>("light_jitter", 0.0, "randomisation: lights' diffuse intensity scaled by 1 +- this").range(0, 1);
   c.param<double>("texture_jitter", 0.0, "randomisation: objects' material colours and texture scale multiplied by 1 +- this")
       .range(0, 1);
@@ -45,6 +48,7 @@ std::shared_ptr<World> SimWorldResource::create(ResourceContext& ctx) {
   options.seed = std::uint64_t(p.get<std::int64_t>("seed"));
   options.pose_jitter_m = p.get<double>("pose_jitter");
   options.yaw_jitter_deg = p.get<double>("yaw_jitter");
+  options.keep_apart = p.get<bool>("keep_apart");
   options.light_jitter = p.get<double>("light_jitter");
   options.texture_jitter = p.get<double>("texture_jitter");
   options.path_jitter_m = p.get<double>("path_jitter");

@@ -1,8 +1,8 @@
 #include "world.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +18,7 @@ namespace {
 // 30 s at the scenes' 2 ms step: covers any sensor lag, also behind an arm that stepped a whole
 // pick ahead of the sensors (a few MB of positions).
 constexpr std::size_t kHistorySteps = 15000;
+constexpr int kApartDraws = 50;  // keep_apart: draws per object
 
 [[noreturn]] void throw_mujoco_error(const char* message) {
   // MuJoCo's default handler calls exit(); a graph must fail with a message instead. MuJoCo's C
@@ -84,7 +85,7 @@ std::string WorldOptions::str() const {
   std::ostringstream s;
   s << "seed " << seed << ", pose_jitter " << pose_jitter_m << " m, yaw_jitter " << yaw_jitter_deg
     << " deg, light_jitter " << light_jitter << ", texture_jitter " << texture_jitter << ", path_jitter " << path_jitter_m
-    << " m";
+    << " m" << (keep_apart ? ", keep_apart" : "");
   return s.str();
 }
 
@@ -350,16 +351,47 @@ void World::randomise() {
   jitter_paths();
   std::mt19937_64 rng(options_.seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<char> drawn(static_cast<std::size_t>(model_->nbody), 0);  // bodies already put down
+  // How deep `body` goes into the scenery (bodies without a free joint) or into a body drawn
+  // before it, m (0: not at all, or by less than 0.5 mm).
+  auto penetration = [&](int body) {
+    mj_forward(model_, data_);
+    double deepest = 0;
+    for (int c = 0; c < data_->ncon; ++c) {
+      const mjContact& con = data_->contact[c];
+      if (con.dist > -0.0005) continue;
+      const int b1 = model_->body_rootid[model_->geom_bodyid[con.geom1]];
+      const int b2 = model_->body_rootid[model_->geom_bodyid[con.geom2]];
+      if (b1 != body && b2 != body) continue;
+      const int other = b1 == body ? b2 : b1;
+      const int j = model_->body_jntadr[other];
+      const bool scenery = other == 0 || j < 0 || model_->jnt_type[j] != mjJNT_FREE;
+      if (scenery || drawn[static_cast<std::size_t>(other)]) deepest = std::max(deepest, -double(con.dist));
+    }
+    return deepest;
+  };
   for (const auto& obj : objects_) {
     const int j = model_->body_jntadr[obj.body];
     if (j < 0 || model_->jnt_type[j] != mjJNT_FREE) continue;
     mjtNum* q = data_->qpos + model_->jnt_qposadr[j];
-    q[0] += options_.pose_jitter_m * unit(rng);
-    q[1] += options_.pose_jitter_m * unit(rng);
-    const double yaw = options_.yaw_jitter_deg * M_PI / 180.0 * unit(rng);
-    const Eigen::Quaterniond rotated =
-        Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::Quaterniond(q[3], q[4], q[5], q[6]);
-    q[3] = rotated.w(), q[4] = rotated.x(), q[5] = rotated.y(), q[6] = rotated.z();
+    const std::array<mjtNum, 7> scene_pose{q[0], q[1], q[2], q[3], q[4], q[5], q[6]};
+    std::array<mjtNum, 7> best{};
+    double best_depth = std::numeric_limits<double>::infinity();
+    for (int attempt = 0; attempt < (options_.keep_apart ? kApartDraws : 1); ++attempt) {
+      std::copy(scene_pose.begin(), scene_pose.end(), q);
+      q[0] += options_.pose_jitter_m * unit(rng);
+      q[1] += options_.pose_jitter_m * unit(rng);
+      const double yaw = options_.yaw_jitter_deg * M_PI / 180.0 * unit(rng);
+      const Eigen::Quaterniond rotated =
+          Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::Quaterniond(q[3], q[4], q[5], q[6]);
+      q[3] = rotated.w(), q[4] = rotated.x(), q[5] = rotated.y(), q[6] = rotated.z();
+      if (!options_.keep_apart) break;
+      const double depth = penetration(obj.body);
+      if (depth < best_depth) best_depth = depth, std::copy(q, q + 7, best.begin());
+      if (depth == 0) break;
+    }
+    if (options_.keep_apart) std::copy(best.begin(), best.end(), q);  // the least deep of the draws
+    drawn[static_cast<std::size_t>(obj.body)] = 1;
   }
   for (int l = 0; l < model_->nlight; ++l) {
     const double s = 1.0 + options_.light_jitter * unit(rng);

@@ -32,6 +32,11 @@ struct WorldOptions {
   std::uint64_t seed = 0;
   double pose_jitter_m = 0;     // uniform +-jitter added to x and y of every free object
   double yaw_jitter_deg = 0;    // uniform +-jitter of every free object's rotation about world z
+  // Pose jitter that keeps the objects apart: an object whose drawn pose puts it into one drawn
+  // before it or into the scenery (penetration > 0.5 mm) is drawn again, up to 50 times (then the
+  // least deep draw is kept). Off by
+  // default: it changes the draws of the seeds that overlap (a rendered dataset's seeds).
+  bool keep_apart = false;
   double light_jitter = 0;      // relative: each light's diffuse colour scaled by U(1-j, 1+j)
   // Relative: each object's appearance — its materials' colour (per channel) and texture repeat
   // (the pattern's scale), or its geom colour without a material — scaled by U(1-j, 1+j).
@@ -55,7 +60,7 @@ struct WorldOptions {
   bool operator==(const WorldOptions& o) const {
     return seed == o.seed && pose_jitter_m == o.pose_jitter_m && yaw_jitter_deg == o.yaw_jitter_deg &&
            light_jitter == o.light_jitter && texture_jitter == o.texture_jitter && path_jitter_m == o.path_jitter_m &&
-           path_start_s == o.path_start_s && place == o.place;
+           path_start_s == o.path_start_s && place == o.place && keep_apart == o.keep_apart;
   }
   bool randomised() const {
     return pose_jitter_m > 0 || yaw_jitter_deg > 0 || light_jitter > 0 || texture_jitter > 0 || path_jitter_m > 0;

@@ -80,6 +80,53 @@ TEST(SimWorld, PathJitterMovesTheHandAndTheBoxItHoldsTogether) {
   EXPECT_GT((box_at(8, 0.05, 0).second - moved0.second).norm(), 1e-3);  // another seed, another offset
 }
 
+// keep_apart: the binpick bin's parts drawn with +-3 cm and any yaw. Most seeds put a part into
+// the bin's wall or into another part (seed 10: MuJoCo then reset the whole simulation in the
+// cell's run, arm and all); with keep_apart no part of seeds 1-20 goes into another or into the
+// scenery by more than 0.5 mm. Without pose jitter nothing moves.
+TEST(SimWorld, KeepApartRedrawsPartsThatWouldGoIntoEachOther) {
+  auto deepest = [](std::uint64_t seed, bool apart) {
+    gs::WorldOptions o;
+    o.seed = seed;
+    o.pose_jitter_m = 0.03;
+    o.yaw_jitter_deg = 180;
+    o.keep_apart = apart;
+    gs::World world(scene("binpick_ur10e.xml"), o);
+    return world.with_data([&](const mjModel* m, mjData* d) {
+      mj_forward(m, d);
+      double worst = 0;
+      for (int c = 0; c < d->ncon; ++c) {
+        const int b1 = m->body_rootid[m->geom_bodyid[d->contact[c].geom1]];
+        const int b2 = m->body_rootid[m->geom_bodyid[d->contact[c].geom2]];
+        const auto free = [&](int b) { return m->body_jntadr[b] >= 0 && m->jnt_type[m->body_jntadr[b]] == mjJNT_FREE; };
+        if (free(b1) || free(b2)) worst = std::min(worst, static_cast<double>(d->contact[c].dist));
+      }
+      return -worst;
+    });
+  };
+  int overlapping = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    overlapping += deepest(seed, false) >= 0.0005;
+    EXPECT_LT(deepest(seed, true), 0.0005) << "seed " << seed;
+  }
+  EXPECT_GE(overlapping, 10);  // without it most of the twenty seeds have a part in the bin's wall
+  // Without jitter nothing moves, apart or not.
+  std::vector<Eigen::Vector3d> a, b;
+  gs::World plain(scene("binpick_ur10e.xml"));
+  gs::WorldOptions still;
+  still.keep_apart = true;
+  still.light_jitter = 0.1;  // randomised, but no pose jitter
+  gs::World kept(scene("binpick_ur10e.xml"), still);
+  for (const auto& obj : plain.objects()) {
+    auto d1 = plain.make_data(), d2 = kept.make_data();
+    plain.state_at(0, d1.get());
+    kept.state_at(0, d2.get());
+    EXPECT_LT((plain.body_pose(d1.get(), obj.body).translation() - kept.body_pose(d2.get(), obj.body).translation()).norm(),
+              1e-12)
+        << obj.id;
+  }
+}
+
 // path_start: the world begins that far into the hand's path, the box already in the hand there
 // (no jump of the welded box at the start): its pose at 0 of a late start is the pose at 12 s of
 // the plain world.
