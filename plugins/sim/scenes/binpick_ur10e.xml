@@ -50,7 +50,7 @@
        on for a station's width, which no steel screw on a plate does.
        The screws have hexagon heads, modelled as a box across the flats (13 mm, 6 mm high): standing
        head down, a box face on the socket's floor gets several contact points, as a flat head has; a
-       cylinder's face gets one (MuJoCo's general convex collision), and 3 of 4 screws released upright
+       cylinder's face gets one (MuJoCo's general convex collision), and about half the screws released upright
        fell over against the socket's wall (41 deg). -->
   <default>
     <default class="part">
