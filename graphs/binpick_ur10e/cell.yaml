@@ -4,8 +4,10 @@
 description: binpick_ur10e cell - world, frames and the eye-in-hand camera
 args: {seed: 0, pose_jitter: 0.0, yaw_jitter: 0.0, fps: 5}
 resources:
+  # keep_apart: a seed's jitter must not put a part into another or into the bin's wall (most seeds
+  # at +-3 cm did; one made MuJoCo reset the whole run).
   world: {type: sim_world, params: {scene: ../../plugins/sim/scenes/binpick_ur10e.xml, seed: "${seed}",
-                                    pose_jitter: "${pose_jitter}", yaw_jitter: "${yaw_jitter}"}}
+                                    pose_jitter: "${pose_jitter}", yaw_jitter: "${yaw_jitter}", keep_apart: true}}
   # The UR10e's flange as its controller reports it, at each image's timestamp (a real cell: ros_tf).
   robot: {type: sim_frames, params: {world: world, bodies: [tool0]}}
 nodes:
