@@ -13,7 +13,8 @@ cell), its report JSON and log kept under DIR. The table counts per bin the part
 those placed wrong (head up, head the wrong way), the picks that closed on two parts and were
 dropped back, the parts given up on the station (station_timeout), and whether the run went to
 its end or the cell stopped (an arm error: what was not placed by then counts as not placed).
---tabulate prints the table of runs already under DIR without running them.
+Then where the parts not placed right ended up, and the perception's per-frame figures.
+--tabulate prints the tables of runs already under DIR without running them.
 """
 import argparse
 import json
@@ -68,6 +69,53 @@ def summary(seed, out):
     }, None
 
 
+def where_not_right(seeds, out):
+    """Where the parts not placed right ended up, over the runs' logs (placement_outcome's lines),
+    and the perception's per-frame figures from their reports."""
+    where, near, oriented, blocked = {}, {"another part's centre within 40 mm": 0, "alone": 0}, [], []
+    line = re.compile(r"^  (\S+): (placed, head down|placed, head UP|laid in the tray, head right|"
+                      r"laid in the tray, head WRONG|not placed) at \((-?\d+), (-?\d+), (-?\d+)\)", re.M)
+    for seed in seeds:
+        try:
+            with open(os.path.join(out, "bin_%02d.log" % seed)) as f:
+                parts = [(p, st, int(x), int(y), int(z)) for p, st, x, y, z in line.findall(f.read())]
+            with open(os.path.join(out, "bin_%02d.json" % seed)) as f:
+                m = json.load(f)["metrics"]
+        except (OSError, ValueError, KeyError):
+            continue
+        oriented.append((m.get("orientation_found") or {}).get("mean", 0))
+        blocked.append((m.get("grasp_targets_blocked") or {}).get("mean", 0))
+        in_bin = [q for q in parts if 420 <= q[2] <= 780 and -380 <= q[3] <= -120]  # the bin's inner floor, mm
+        for p, st, x, y, z in parts:
+            if st in ("placed, head down", "laid in the tray, head right"):
+                continue
+            if st != "not placed":
+                kind = "placed the wrong way"
+            elif (p, st, x, y, z) in in_bin:
+                kind = "in the bin, sunk in its floor" if z < 810 else "in the bin, lying, never picked"
+                if z >= 810:
+                    d = min([((x - q[2]) ** 2 + (y - q[3]) ** 2) ** 0.5 for q in in_bin if q[0] != p] or [1e9])
+                    near["another part's centre within 40 mm" if d < 40 else "alone"] += 1
+            elif 520 <= x <= 680 and 40 <= y <= 200:
+                kind = "on the station"
+            elif 270 <= x <= 430 and 330 <= y <= 470:
+                kind = "at the pattern, not standing in a socket"
+            elif 460 <= x <= 640 and 300 <= y <= 490:
+                kind = "at the tray, outside a lane"
+            elif z < 700:
+                kind = "off the table"
+            else:
+                kind = "elsewhere on the table"
+            where[kind] = where.get(kind, 0) + 1
+    print("\n| where the parts not placed right are | parts |\n|---|---|")
+    for kind, n in sorted(where.items(), key=lambda kv: -kv[1]):
+        print("| %s | %d |" % (kind, n))
+    print("\nnever picked: %s" % ", ".join("%d %s" % (n, k) for k, n in near.items()))
+    if oriented:
+        print("per frame: %.0f %% of the detections oriented, %.2f oriented parts skipped for their jaws' sweep" %
+              (100 * sum(oriented) / len(oriented), sum(blocked) / len(blocked)))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.path.join(HERE, "build"))
@@ -103,6 +151,7 @@ def main():
         print("\nover %d bins: %d of %d parts placed right (%.1f %%); %d runs stopped early%s" %
               (a.seeds - missing, right, total, 100.0 * right / total, stopped,
                "; %d without a result" % missing if missing else ""))
+        where_not_right(range(a.first_seed, a.first_seed + a.seeds), a.out)
     return 1 if missing else 0
 
 

@@ -230,11 +230,6 @@ class PlainChain {
     skip_blocked_ = t.get<std::string>("blocked") == "skip", keep_in_ = t.get<std::vector<double>>("keep_in");
   }
 
-  // The nodes' edge source: the colour image with colour_edges, else its grey.
-  static cv::Mat edge_source(const gf::Image& img, const ori::CannyParams& c) {
-    if (c.colour && img.mat.type() == CV_8UC3) return img.mat;
-    return ori::gray_of(img);
-  }
 
   // One decision; stage_s[k] += the seconds of step k.
   Outcome process(const gf::Image& img, gf::Timestamp ts, double* stage_s) {
@@ -253,7 +248,7 @@ class PlainChain {
     // canny_hough_orientation
     const gf::CameraModel& cam = *img.camera;
     {
-      const cv::Mat src = edge_source(img, orient_.canny);
+      const cv::Mat src = ori::edge_source(img, orient_.canny);
       if (dets.image_size.area() == 0) dets.image_size = src.size();
       for (auto& d : dets.items) {
         d.rotated = cv::RotatedRect();
@@ -263,11 +258,7 @@ class PlainChain {
         p.hough.min_length_px = fixed_min_px_ > 0    ? fixed_min_px_
                                 : pixel_size_ > 0 ? ori::min_line_length_px(length, pixel_size_, distance_m_, factor_)
                                                   : ori::min_line_length_px_from_focal(length, 0.5 * (cam.fx + cam.fy), distance_m_, factor_);
-        cv::Rect2d box = ori::search_box(d);
-        if (margin_px_ > 0 && box.area() > 0)
-          box = cv::Rect2d(box.x - margin_px_, box.y - margin_px_, box.width + 2 * margin_px_, box.height + 2 * margin_px_) &
-                cv::Rect2d(0, 0, src.cols, src.rows);
-        const ori::Orientation o = ori::estimate_orientation(src, box, p);
+        const ori::Orientation o = ori::estimate_orientation(src, ori::search_box(d, margin_px_, src.size()), p);
         if (!o.found) continue;
         ++out.oriented;
         d.rotated = cv::RotatedRect(cv::Point2f(o.axis.picking_point),
@@ -277,14 +268,14 @@ class PlainChain {
     lap(1);
     // head_tail
     {
-      const cv::Mat src = edge_source(img, head_.canny);
+      const cv::Mat src = ori::edge_source(img, head_.canny);
       for (auto& d : dets.items) {
         if (!(d.rotated.size.width > 0 && d.rotated.size.height > 0)) continue;
         const ori::HeadTail h = ori::head_tail(src, ori::search_box(d), d.rotated.angle, head_);
         if (!h.known) continue;
         ++out.heads;
         const bool busier = std::find(head_busier_.begin(), head_busier_.end(), d.label) != head_busier_.end();
-        d.rotated.angle = float(busier ? (h.head_deg > 0 ? h.head_deg - 180 : h.head_deg + 180) : h.head_deg);
+        d.rotated.angle = float(busier ? ori::wrap_dir_deg(h.head_deg + 180) : h.head_deg);
       }
     }
     lap(2);

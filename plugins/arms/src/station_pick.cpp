@@ -265,12 +265,11 @@ PickResult StationPick::on_target(PickCell& cell, const PickTarget& target) {
       [[fallthrough]];
     case Phase::Bin:
       if (cfg_.two_shot) return move_to_second_shot(cell);
-      return pick_and_carry(cell, target, Source::Bin, station);
+      return pick_and_carry(cell, target, Source::Bin, station ? Dest::Station : Dest::Slot);
     case Phase::SecondShot:
-      return pick_and_carry(cell, target, Source::Bin, station);
+      return pick_and_carry(cell, target, Source::Bin, station ? Dest::Station : Dest::Slot);
     case Phase::Station:
-      if (is_flat(target.object_id)) return pick_to_tray(cell, target);
-      return pick_and_carry(cell, target, Source::Station, false);
+      return pick_and_carry(cell, target, Source::Station, is_flat(target.object_id) ? Dest::Lane : Dest::Slot);
     case Phase::Interrupted:
       break;
   }
@@ -327,11 +326,7 @@ PickResult StationPick::clear_station(PickCell& cell) {
     out.message = "could not clear the station: " + std::string(e.what()) + "; nothing was sent";
     return out;
   }
-  StepRunner run(cell, out, cfg_.motion_timeout, cfg_.gripper_timeout);
-  phase_ = Phase::Interrupted;
-  const bool done = run_steps(cell, run, plan.steps(), 0, plan.steps().size());
-  out.motion_time = run.executed_motion_time();
-  if (!done) return out;
+  if (!run_plan(cell, out, plan)) return out;
   phase_ = Phase::Bin;
   out.status = PickResult::Status::Done;
   std::ostringstream s;
@@ -342,89 +337,14 @@ PickResult StationPick::clear_station(PickCell& cell) {
   return out;
 }
 
-// A part of flat_labels on the station: picked at its axis, laid down in the next lane with its
-// head (the target's +x) towards tray_head_yaw, at the height it was held at.
-PickResult StationPick::pick_to_tray(PickCell& cell, const PickTarget& target) {
-  ArmBackend& arm = cell.arm;
-  GripperBackend& hand = cell.gripper;
-  const GripperLimits& gl = hand.limits();
-  const int lane = lane_;
-  PickResult out;
-  StepPlanner plan(arm, arm.joint_state().q, cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
-  std::optional<StepPlanner> miss, lay;
-  try {
-    const Eigen::Vector3d z = target.approach.normalized();
-    Eigen::Vector3d head = target.pose.linear().col(0);
-    head -= head.dot(z) * z;
-    if (head.norm() < 1e-6) throw GuardError("the target's x axis (the part's axis) lies along its approach");
-    head.normalize();
-    const Eigen::Vector3d at = target.pose.translation() + cfg_.grasp_depth_offset * z;
-    const Eigen::Isometry3d grasp = tool_pose(at, z, head);
-    const double held_at = std::max(0.0, at.z() - cfg_.station_place.z());  // the axis above the station
-    const Eigen::Isometry3d put = tool_pose(lane_position(lane) + (held_at + 0.001) * Eigen::Vector3d::UnitZ(),
-                                            -Eigen::Vector3d::UnitZ(),
-                                            {std::cos(cfg_.tray_head_yaw), std::sin(cfg_.tray_head_yaw), 0});
-    arm.guard().check_pose(grasp, "grasp pose");
-    auto line = [&](StepPlanner& p, const std::string& name, const Eigen::Isometry3d& goal) {
-      const CartesianPath c = plan_cartesian(arm.ik(), p.state(), goal, cfg_.path);
-      if (!c.complete()) throw GuardError("'" + name + "' to " + xyz(goal.translation()) + " not reachable in a straight line: " + c.error);
-      p.move_along(name, c.q);
-      return c.q;
-    };
-    const IkResult over = arm.ik().nearest(raised(grasp, -cfg_.approach_height * z), plan.state());
-    if (!over.ok) throw GuardError("pre-grasp pose not reachable: " + over.error);
-    const double open = std::min(gl.max_width, std::max(cfg_.open_width, target.width + cfg_.open_margin));
-    const GripperCommand open_cmd{open, cfg_.gripper_speed, cfg_.gripper_force};
-    plan.move_to("to_pick", over.q);
-    plan.grip("open", open_cmd, gl);
-    const std::vector<JointVector> descend = line(plan, "descend", grasp);
-    plan.grip("close", {std::max(gl.min_width, cfg_.grasp_width), cfg_.gripper_speed, cfg_.gripper_force}, gl);
-    plan.move_along("lift", reversed(descend));
-    miss.emplace(arm, plan.state(), cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
-    miss->move_to("to_station_shot", station_shot_q_);
-    lay.emplace(arm, plan.state(), cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
-    JointVector over_lane = lane_over_q_.at(lane);
-    unwrap_near(arm.model(), lay->state(), over_lane);
-    // The lane pose fixed in prepare() has the tool x along tray_head_yaw: the part's head with it.
-    lay->move_to("to_tray", over_lane);
-    const std::vector<JointVector> lower = line(*lay, "lower", put);
-    lay->grip("release", open_cmd, gl);
-    lay->move_along("rise", reversed(lower));
-    lay->move_to("to_bin_shot", bin_shot_q_);
-  } catch (const GuardError& e) {
-    out.message = std::string("target rejected: ") + e.what() + "; nothing was sent";
-    return out;
-  }
+// Runs a whole plan: Interrupted until it ends where it was planned to (a stop or an exception
+// leaves it so); out's motion time is set either way.
+bool StationPick::run_plan(PickCell& cell, PickResult& out, const StepPlanner& plan) {
   StepRunner run(cell, out, cfg_.motion_timeout, cfg_.gripper_timeout);
   phase_ = Phase::Interrupted;
-  const std::size_t lift = plan.steps().size() - 1;
-  auto finish = [&](PickResult::Status status, Phase phase, const std::string& message) {
-    out.motion_time = run.executed_motion_time();
-    out.status = status;
-    phase_ = phase;
-    out.message = message;
-    return out;
-  };
-  if (!run_steps(cell, run, plan.steps(), 0, lift)) return finish(out.status, Phase::Interrupted, out.message);
-  const bool held = hand.status().holding();
-  if (!run_steps(cell, run, plan.steps(), lift, lift + 1)) return finish(out.status, Phase::Interrupted, out.message);
-  if (!held) {
-    if (!run_steps(cell, run, miss->steps(), 0, miss->steps().size()))
-      return finish(out.status, Phase::Interrupted, out.message);
-    return finish(PickResult::Status::Running, Phase::Station,
-                  "missed the part on the station (the gripper closed on nothing): back at the station shot pose, "
-                  "waiting for its re-detection");
-  }
-  const std::size_t lowered = 2;  // to_tray, lower
-  if (!run_steps(cell, run, lay->steps(), 0, lowered)) return finish(out.status, Phase::Interrupted, out.message);
-  out.holding = hand.status().holding();
-  if (!run_steps(cell, run, lay->steps(), lowered, lay->steps().size()))
-    return finish(out.status, Phase::Interrupted, out.message);
-  const std::string where = "lane " + std::to_string(lane) + " of the tray";
-  if (!out.holding)
-    return finish(PickResult::Status::Done, Phase::Bin, "lost the part before " + where + ", which stays free");
-  ++lane_;
-  return finish(PickResult::Status::Done, Phase::Bin, "laid down in " + where + ", head towards the tray's head side; back at the bin shot pose");
+  const bool done = run_steps(cell, run, plan.steps(), 0, plan.steps().size());
+  out.motion_time = run.executed_motion_time();
+  return done;
 }
 
 // Runs steps [from, to) of a planned sequence and notes when the arm stopped moving.
@@ -445,11 +365,7 @@ PickResult StationPick::move_to_bin_shot(PickCell& cell) {
     out.message = std::string(e.what()) + "; nothing was sent";
     return out;
   }
-  StepRunner run(cell, out, cfg_.motion_timeout, cfg_.gripper_timeout);
-  phase_ = Phase::Interrupted;  // until the sequence ends where it was planned to (a stop or an exception leaves it so)
-  const bool done = run_steps(cell, run, plan.steps(), 0, plan.steps().size());
-  out.motion_time = run.executed_motion_time();
-  if (!done) return out;
+  if (!run_plan(cell, out, plan)) return out;
   phase_ = Phase::Bin;
   out.status = PickResult::Status::Running;
   out.message = "at the bin shot pose: waiting for a frame taken there";
@@ -471,11 +387,7 @@ PickResult StationPick::move_to_second_shot(PickCell& cell) {
     out.message = std::string(e.what()) + "; nothing was sent";
     return out;
   }
-  StepRunner run(cell, out, cfg_.motion_timeout, cfg_.gripper_timeout);
-  phase_ = Phase::Interrupted;
-  const bool done = run_steps(cell, run, plan.steps(), 0, plan.steps().size());
-  out.motion_time = run.executed_motion_time();
-  if (!done) return out;
+  if (!run_plan(cell, out, plan)) return out;
   phase_ = Phase::SecondShot;
   out.status = PickResult::Status::Running;
   std::ostringstream s;
@@ -485,8 +397,10 @@ PickResult StationPick::move_to_second_shot(PickCell& cell) {
   return out;
 }
 
-// One pick: from the bin or the station, to the station or the next slot. Planned whole first.
-PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target, Source from, bool to_station) {
+// One pick: from the bin or the station, to the station, the next slot or (a part of flat_labels)
+// the next lane of the tray. Planned whole first.
+PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target, Source from, Dest to) {
+  const bool to_station = to == Dest::Station, to_lane = to == Dest::Lane;
   ArmBackend& arm = cell.arm;
   GripperBackend& hand = cell.gripper;
   const IkSolver& ik = arm.ik();
@@ -494,7 +408,7 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
   PickResult out;
   const JointVector& back_to_source = from == Source::Station ? station_shot_q_ : bin_shot_q_;
   const char* source_shot = from == Source::Station ? "to_station_shot" : "to_bin_shot";
-  const int slot = slot_;
+  const int slot = slot_, lane = lane_;
   bool turn = false;
   StepPlanner grab(arm, arm.joint_state().q, cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
   std::optional<StepPlanner> carry, release, onward, lost, miss, put_back;
@@ -513,13 +427,16 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
     // [UR10e-binpick] §6 step 6: "only if the head is below ... rotate of 180 degree": the head
     // (the target's +x) on the side the tilt turns up. Only where the part goes to the pattern:
     // from the bin to the station its head is not known yet.
-    turn = !to_station && side < 0;
+    turn = to == Dest::Slot && side < 0;
     // For the pattern, held place_grasp_offset from the picking point towards the tail: the head
     // then hangs further below the tilted gripper, whose body would otherwise reach the pattern.
     const Eigen::Vector3d at = target.pose.translation() + cfg_.grasp_depth_offset * z -
-                               (to_station ? 0.0 : cfg_.place_grasp_offset) * axis;
-    const Eigen::Isometry3d grasp = tool_pose(at, z, turn ? Eigen::Vector3d(-nominal_x) : nominal_x);
-    const Eigen::Isometry3d over = raised(tool_pose(at, z, nominal_x), -cfg_.approach_height * z);
+                               (to == Dest::Slot ? cfg_.place_grasp_offset : 0.0) * axis;
+    // For the tray, the tool x on the head: the lane's pose (tool x along tray_head_yaw) carries
+    // the head there whichever way it pointed.
+    const Eigen::Vector3d grasp_x = to_lane ? axis : turn ? Eigen::Vector3d(-nominal_x) : nominal_x;
+    const Eigen::Isometry3d grasp = tool_pose(at, z, grasp_x);
+    const Eigen::Isometry3d over = raised(tool_pose(at, z, to_lane ? axis : nominal_x), -cfg_.approach_height * z);
     arm.guard().check_pose(grasp, "grasp pose");
     arm.guard().check_pose(over, "pre-grasp pose");
 
@@ -557,11 +474,17 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
     put_back->grip("drop", open_cmd, gl);
     put_back->move_to("to_bin_shot", bin_shot_q_);
 
-    const Eigen::Isometry3d put = to_station ? station_release_pose() : place_pose(slot);
+    // The tray: released at the height it was held at on the station (+ 1 mm).
+    const Eigen::Isometry3d put =
+        to_station ? station_release_pose()
+        : to_lane  ? tool_pose(lane_position(lane) + (std::max(0.0, at.z() - cfg_.station_place.z()) + 0.001) *
+                                                         Eigen::Vector3d::UnitZ(),
+                               -Eigen::Vector3d::UnitZ(), {std::cos(cfg_.tray_head_yaw), std::sin(cfg_.tray_head_yaw), 0})
+                   : place_pose(slot);
     carry.emplace(arm, grab.state(), cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
-    JointVector over_put = to_station ? station_over_q_ : slot_over_q_.at(slot);
+    JointVector over_put = to_station ? station_over_q_ : to_lane ? lane_over_q_.at(lane) : slot_over_q_.at(slot);
     unwrap_near(arm.model(), carry->state(), over_put);  // the same pose, the wrist turned the shorter way
-    carry->move_to(to_station ? "to_station" : "to_slot", over_put);
+    carry->move_to(to_station ? "to_station" : to_lane ? "to_tray" : "to_slot", over_put);
     const std::vector<JointVector> lower = line(*carry, "lower", put);
     release.emplace(arm, carry->state(), cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
     release->grip("release", open_cmd, gl);
@@ -632,10 +555,16 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
     station_width_ = target.width;
     return finish(PickResult::Status::Running, Phase::Station, "on the station, waiting for its re-detection");
   }
-  const std::string where = "slot " + std::to_string(slot) + " (row " + std::to_string(slot / cfg_.cols) + ", col " +
-                            std::to_string(slot % cfg_.cols) + ")";
+  const std::string where = to_lane ? "lane " + std::to_string(lane) + " of the tray"
+                                    : "slot " + std::to_string(slot) + " (row " + std::to_string(slot / cfg_.cols) +
+                                          ", col " + std::to_string(slot % cfg_.cols) + ")";
   if (!out.holding)
     return finish(PickResult::Status::Done, Phase::Bin, "lost the part before " + where + ", which stays free");
+  if (to_lane) {
+    ++lane_;
+    return finish(PickResult::Status::Done, Phase::Bin,
+                  "laid down in " + where + ", head towards the tray's head side; back at the bin shot pose");
+  }
   ++slot_;
   return finish(PickResult::Status::Done, Phase::Bin, "placed in " + where + ", head down; back at the bin shot pose");
 }

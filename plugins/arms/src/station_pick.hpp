@@ -126,12 +126,13 @@ class StationPick : public PickStrategy {
 
  private:
   enum class Source { Bin, Station };
+  enum class Dest { Station, Slot, Lane };
   PickResult move_to_bin_shot(PickCell& cell);
   PickResult move_to_second_shot(PickCell& cell);
   PickResult clear_station(PickCell& cell);
   JointVector drop_joints(const ArmBackend& arm) const;
-  PickResult pick_and_carry(PickCell& cell, const PickTarget& target, Source from, bool to_station);
-  PickResult pick_to_tray(PickCell& cell, const PickTarget& target);
+  PickResult pick_and_carry(PickCell& cell, const PickTarget& target, Source from, Dest to);
+  bool run_plan(PickCell& cell, PickResult& out, const StepPlanner& plan);
   bool run_steps(PickCell& cell, StepRunner& run, const std::vector<PickStep>& steps, std::size_t from, std::size_t to);
   Eigen::Isometry3d station_release_pose() const;
   JointVector resolve_shot(const ArmBackend& arm, const JointVector& joints, const std::vector<double>& tcp,

@@ -9,6 +9,7 @@
 
 #include "graspflow/types/detections.hpp"
 #include "graspflow/types/image.hpp"
+#include "orientation.hpp"
 
 namespace graspflow::orientation {
 
@@ -34,6 +35,21 @@ inline cv::Rect2d search_box(const Detection& d) {
   if (d.box.width > 0 && d.box.height > 0) return d.box;
   if (d.rotated.size.width > 0 && d.rotated.size.height > 0) return cv::Rect2d(d.rotated.boundingRect2f());
   return {};
+}
+
+// The same grown by `margin_px` on each side and clipped to an image of `size`.
+inline cv::Rect2d search_box(const Detection& d, double margin_px, cv::Size size) {
+  const cv::Rect2d box = search_box(d);
+  if (!(margin_px > 0) || !(box.area() > 0)) return box;
+  return cv::Rect2d(box.x - margin_px, box.y - margin_px, box.width + 2 * margin_px, box.height + 2 * margin_px) &
+         cv::Rect2d(0, 0, size.width, size.height);
+}
+
+// The image edges are taken from: its grey, or with CannyParams::colour a bgr8 / rgb8 image
+// itself (the channels' order does not matter to the strongest gradient).
+inline cv::Mat edge_source(const Image& img, const CannyParams& c) {
+  if (c.colour && (img.encoding == "bgr8" || img.encoding == "rgb8") && img.mat.type() == CV_8UC3) return img.mat;
+  return gray_of(img);
 }
 
 }  // namespace graspflow::orientation

@@ -35,6 +35,7 @@ namespace ori = graspflow::orientation;
 namespace {
 
 using ori::gray_of;
+using ori::edge_source;
 using ori::search_box;
 
 void declare_canny(gf::Contract& c) {
@@ -48,12 +49,6 @@ void declare_canny(gf::Contract& c) {
                 "on a blue bin can have the bin's grey)");
 }
 
-// The image the edges are taken from: its grey, or with colour_edges a bgr8 / rgb8 image itself
-// (the channels' order does not matter to the strongest gradient).
-cv::Mat edge_source(const gf::Image& img, const ori::CannyParams& c) {
-  if (c.colour && (img.encoding == "bgr8" || img.encoding == "rgb8") && img.mat.type() == CV_8UC3) return img.mat;
-  return gray_of(img);
-}
 
 ori::CannyParams read_canny(const gf::Params& p) {
   ori::CannyParams c;
@@ -153,11 +148,7 @@ class CannyHoughOrientation : public gf::Node {
     }
     for (std::size_t i = 0; i < out.items.size(); ++i) {
       auto& d = out.items[i];
-      cv::Rect2d box = search_box(d);
-      if (margin_px_ > 0 && box.area() > 0) {
-        box = cv::Rect2d(box.x - margin_px_, box.y - margin_px_, box.width + 2 * margin_px_, box.height + 2 * margin_px_) &
-              cv::Rect2d(0, 0, src.cols, src.rows);
-      }
+      const cv::Rect2d box = search_box(d, margin_px_, src.size());
       ori::OrientationParams p = params_;
       const double length = d.class_id >= 0 && static_cast<std::size_t>(d.class_id) < lengths_m_.size()
                                 ? lengths_m_[static_cast<std::size_t>(d.class_id)]
@@ -273,8 +264,7 @@ class HeadTailNode : public gf::Node {
       }
       ctx.record("head_tail_confidence", h.confidence);
       const bool busier = std::find(head_busier_.begin(), head_busier_.end(), d.label) != head_busier_.end();
-      const double head = busier ? (h.head_deg > 0 ? h.head_deg - 180 : h.head_deg + 180) : h.head_deg;
-      d.rotated.angle = static_cast<float>(head);
+      d.rotated.angle = static_cast<float>(busier ? ori::wrap_dir_deg(h.head_deg + 180) : h.head_deg);
       confidence[i] = h.confidence;
     }
     ctx.emit("detections", std::move(out));

@@ -107,6 +107,21 @@ void pose_part(graspflow::sim::World& world, const std::string& body, const Eige
 
 double metric(const gf::RunResult& r, const std::string& name) { return r.report.metrics.at(name).mean; }
 
+// placement_outcome over `world` at its end; `said` gets whether a log line holds each of `lines`.
+gf::RunResult outcome(const std::shared_ptr<graspflow::sim::World>& world, const std::vector<std::string>& lines = {},
+                      std::vector<bool>* said = nullptr) {
+  auto runner = sim_test::plugin_node("placement_outcome");
+  runner.resource("world", world);
+  runner.push<gf::ArmState>("state", gf::ArmState{}, 0);
+  const auto r = runner.run();
+  if (said) {
+    said->assign(lines.size(), false);
+    for (const auto& l : runner.logs())
+      for (std::size_t i = 0; i < lines.size(); ++i) (*said)[i] = (*said)[i] || l.message.find(lines[i]) != std::string::npos;
+  }
+  return r;
+}
+
 }  // namespace
 
 // A screw standing head down in slot hole_00 is placed; one standing head up in hole_01 is placed
@@ -118,24 +133,16 @@ TEST(PlacementOutcome, CountsPartsStandingInTheSlotsAndWhichWayUp) {
   pose_part(*world, "obj_screw_0", {0.305, 0.37, 0.82 + 0.0345}, -Eigen::Vector3d::UnitZ());
   pose_part(*world, "obj_screw_1", {0.335, 0.37, 0.82 + 0.0345}, Eigen::Vector3d::UnitZ());
   world->advance(0.05);
-  auto runner = sim_test::plugin_node("placement_outcome");
-  runner.resource("world", world);
-  runner.push<gf::ArmState>("state", gf::ArmState{}, 0);
-  const auto r = runner.run();
+  std::vector<bool> said;
+  const auto r = outcome(world, {"screw_1: placed, head UP"}, &said);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(metric(r, "parts"), 8);
   EXPECT_EQ(metric(r, "parts_placed"), 2);
   EXPECT_EQ(metric(r, "parts_placed_head_down"), 1);
   EXPECT_DOUBLE_EQ(metric(r, "placement_success"), 1.0 / 8);
-  bool said = false;
-  for (const auto& l : runner.logs()) said |= l.message.find("screw_1: placed, head UP") != std::string::npos;
-  EXPECT_TRUE(said);
+  EXPECT_TRUE(said.at(0));
   // A scene without slots is a clear error.
-  auto plain = std::make_shared<graspflow::sim::World>(sim_test::scene("ur5_kinect.xml"));
-  auto bad = sim_test::plugin_node("placement_outcome");
-  bad.resource("world", plain);
-  bad.push<gf::ArmState>("state", gf::ArmState{}, 0);
-  const auto e = bad.run();
+  const auto e = outcome(std::make_shared<graspflow::sim::World>(sim_test::scene("ur5_kinect.xml")));
   EXPECT_FALSE(e.ok);
   EXPECT_NE(e.error.find("parameter 'slot_prefix'"), std::string::npos) << e.error;
 }
@@ -148,28 +155,18 @@ TEST(PlacementOutcome, CountsPartsLyingInTheTraysLanesAndWhichWayTheirHeadPoints
   pose_part(*world, "obj_lighter", {0.55, 0.35, 0.81 + 0.0066}, Eigen::Vector3d::UnitX());
   pose_part(*world, "obj_marker", {0.555, 0.40, 0.81 + 0.0096}, -Eigen::Vector3d::UnitX());
   world->advance(0.05);
-  auto runner = sim_test::plugin_node("placement_outcome");
-  runner.resource("world", world);
-  runner.push<gf::ArmState>("state", gf::ArmState{}, 0);
-  const auto r = runner.run();
+  std::vector<bool> said;
+  const auto r = outcome(world, {"lighter: laid in the tray, head right", "marker: laid in the tray, head WRONG"}, &said);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(metric(r, "parts_placed"), 2);
   EXPECT_EQ(metric(r, "parts_placed_head_down"), 1);
-  bool right = false, wrong = false;
-  for (const auto& l : runner.logs()) {
-    right |= l.message.find("lighter: laid in the tray, head right") != std::string::npos;
-    wrong |= l.message.find("marker: laid in the tray, head WRONG") != std::string::npos;
-  }
-  EXPECT_TRUE(right);
-  EXPECT_TRUE(wrong);
+  EXPECT_TRUE(said.at(0));
+  EXPECT_TRUE(said.at(1));
 
   auto standing = std::make_shared<graspflow::sim::World>(sim_test::scene("binpick_ur10e.xml"));
   pose_part(*standing, "obj_marker", {0.55, 0.40, 0.81 + 0.066}, Eigen::Vector3d::UnitZ());
   standing->advance(0.002);
-  auto upright = sim_test::plugin_node("placement_outcome");
-  upright.resource("world", standing);
-  upright.push<gf::ArmState>("state", gf::ArmState{}, 0);
-  const auto u = upright.run();
+  const auto u = outcome(standing);
   ASSERT_TRUE(u.ok) << u.error;
   EXPECT_EQ(metric(u, "parts_placed"), 0);
 }
