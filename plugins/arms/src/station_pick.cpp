@@ -72,11 +72,18 @@ Eigen::Vector3d StationPick::lane_position(int k) const {
   return cfg_.tray_origin + Eigen::Vector3d(0, k * cfg_.tray_pitch, 0);
 }
 
-bool StationPick::is_flat(const std::string& object_id) const {
+namespace {
+// An object id's label: "screw_3" -> "screw" (the index detections_to_grasps appends), else the id.
+std::string label_of(const std::string& object_id) {
   const std::size_t cut = object_id.find_last_of('_');
   const bool indexed = cut != std::string::npos && cut + 1 < object_id.size() &&
                        object_id.find_first_not_of("0123456789", cut + 1) == std::string::npos;
-  const std::string label = indexed ? object_id.substr(0, cut) : object_id;
+  return indexed ? object_id.substr(0, cut) : object_id;
+}
+}  // namespace
+
+bool StationPick::is_flat(const std::string& object_id) const {
+  const std::string label = label_of(object_id);
   return std::find(cfg_.flat_labels.begin(), cfg_.flat_labels.end(), label) != cfg_.flat_labels.end();
 }
 
@@ -251,9 +258,21 @@ PickResult StationPick::on_target(PickCell& cell, const PickTarget& target) {
     out.message = s.str();
     return out;
   }
-  if (phase_ == Phase::Station && is_flat(target.object_id) && lane_ >= cfg_.tray_lanes)
+  // On the station the part is the one picked from the bin: a re-detection of another class is not
+  // taken (the detector was trained on the bin; in the sim cell it took a screw on the dark station
+  // plate for the pen in about one frame in three), the next frame decides; station_timeout still runs.
+  if (phase_ == Phase::Station && !station_object_.empty() && label_of(target.object_id) != label_of(station_object_)) {
+    PickResult waited = on_idle(cell, target.stamp_ns);  // as a frame without the part
+    if (waited.status != PickResult::Status::Ignored) return waited;
+    out.status = PickResult::Status::Ignored;
+    out.message = "a '" + label_of(target.object_id) + "' on the station, where a '" + label_of(station_object_) +
+                  "' was set down: not taken";
+    return out;
+  }
+  const bool flat = phase_ == Phase::Station && is_flat(target.object_id);
+  if (flat && lane_ >= cfg_.tray_lanes)
     return reject("the tray is full: all " + std::to_string(cfg_.tray_lanes) + " lanes are taken");
-  if (phase_ != Phase::Start && slot_ >= slot_count() && !(phase_ == Phase::Station && is_flat(target.object_id)))
+  if (phase_ != Phase::Start && slot_ >= slot_count() && !flat)
     return reject("the pattern is full: all " + std::to_string(slot_count()) + " slots (" + std::to_string(cfg_.rows) +
                   " x " + std::to_string(cfg_.cols) + ") are taken");
 
@@ -269,7 +288,7 @@ PickResult StationPick::on_target(PickCell& cell, const PickTarget& target) {
     case Phase::SecondShot:
       return pick_and_carry(cell, target, Source::Bin, station ? Dest::Station : Dest::Slot);
     case Phase::Station:
-      return pick_and_carry(cell, target, Source::Station, is_flat(target.object_id) ? Dest::Lane : Dest::Slot);
+      return pick_and_carry(cell, target, Source::Station, flat ? Dest::Lane : Dest::Slot);
     case Phase::Interrupted:
       break;
   }
@@ -553,6 +572,7 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
   if (!all(*onward)) return stopped();
   if (to_station) {
     station_width_ = target.width;
+    station_object_ = target.object_id;
     return finish(PickResult::Status::Running, Phase::Station, "on the station, waiting for its re-detection");
   }
   const std::string where = to_lane ? "lane " + std::to_string(lane) + " of the tray"

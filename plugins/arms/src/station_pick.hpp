@@ -144,6 +144,7 @@ class StationPick : public PickStrategy {
   int slot_ = 0;
   int lane_ = 0;
   double station_width_ = 0;  // the width of the part set down on the station
+  std::string station_object_;  // its object id when it was picked from the bin (its class decides slot or tray)
   JointVector bin_shot_q_, station_shot_q_;
   JointVector station_over_q_;              // over the station's release pose
   std::vector<JointVector> slot_over_q_;    // over each slot's release pose

@@ -494,9 +494,50 @@ TEST(StationPick, FlatPartsAreLaidInTheTrayHeadTowardsItsHeadSide) {
   EXPECT_EQ(full.status, PickResult::Status::Rejected);
   EXPECT_NE(full.message.find("the tray is full"), std::string::npos) << full.message;
   EXPECT_EQ(c.arm.trajectories().size(), sent);
-  // A screw on the station still goes to the pattern.
-  const PickResult placed = s.on_target(c.cell, screw(kOnStation, 0, c.now()));
+  // The lighter stays on the station: a re-detection of it as a screw is not taken.
+  const PickResult other = s.on_target(c.cell, screw(kOnStation, 0, c.now()));
+  EXPECT_EQ(other.status, PickResult::Status::Ignored);
+  EXPECT_NE(other.message.find("where a 'lighter' was set down"), std::string::npos) << other.message;
+  EXPECT_EQ(c.arm.trajectories().size(), sent);
+  EXPECT_EQ(s.next_slot(), 0);
+}
+
+// The part on the station keeps the class it was picked from the bin as: a re-detection of another
+// class (the detector took a screw on the station for the pen) moves nothing and the next frame
+// decides; a screw seen as a screw goes to the pattern, not to the tray. Frames of another class
+// only still run out the station timeout.
+TEST(StationPick, ARedetectionOfAnotherClassIsNotThePartSetDown) {
+  BinpickCell c;
+  StationPickConfig cfg = test_config();
+  cfg.flat_labels = {"marker"};
+  cfg.station_timeout = 5;
+  StationPick s{cfg};
+  s.prepare(c.cell);
+  PickTarget bin = screw(kInBin, 30, c.now());
+  bin.object_id = "screw_2";
+  ASSERT_EQ(s.on_target(c.cell, bin).status, PickResult::Status::Running);
+  const std::int64_t set_down = c.now();
+  const std::size_t sent = c.arm.trajectories().size();
+  PickTarget seen_as_pen = screw(kOnStation, 0, set_down);
+  seen_as_pen.object_id = "marker_0";
+  EXPECT_EQ(s.on_target(c.cell, seen_as_pen).status, PickResult::Status::Ignored);
+  EXPECT_EQ(c.arm.trajectories().size(), sent);
+  PickTarget seen_as_screw = screw(kOnStation, 0, set_down);
+  seen_as_screw.object_id = "screw_0";
+  const PickResult placed = s.on_target(c.cell, seen_as_screw);
   ASSERT_EQ(placed.status, PickResult::Status::Done) << placed.message;
+  EXPECT_NE(placed.message.find("placed in slot 0"), std::string::npos) << placed.message;
+  EXPECT_EQ(s.next_lane(), 0);
+  // Only pens seen for 5 s: given up as with no target at all.
+  bin.stamp_ns = c.now();
+  ASSERT_EQ(s.on_target(c.cell, bin).status, PickResult::Status::Running);
+  const std::int64_t again = c.now();
+  seen_as_pen.stamp_ns = again + 4'900'000'000;
+  EXPECT_EQ(s.on_target(c.cell, seen_as_pen).status, PickResult::Status::Ignored);
+  seen_as_pen.stamp_ns = again + 5'000'000'000;
+  const PickResult cleared = s.on_target(c.cell, seen_as_pen);
+  ASSERT_EQ(cleared.status, PickResult::Status::Done) << cleared.message;
+  EXPECT_NE(cleared.message.find("dropped back into the bin"), std::string::npos) << cleared.message;
   EXPECT_EQ(s.next_slot(), 1);
 }
 

@@ -62,6 +62,23 @@ Contract DetectionsToGrasps::describe() {
                                "empty: anywhere")
       .check<std::vector<double>>([](const std::vector<double>& v) { return v.size() % 4 == 0; },
                                   "needs 4 values per area");
+  c.param<double>("grip_slide_m", 0.0,
+                  "when the jaws are blocked (jaw_opening_m) or reach out of keep_in at the picking point: how far "
+                  "along the part's axis, m, the grasp may move each way to a place where they are clear, the pads "
+                  "kept on the part (its box's chord) and head_clearance_m off its head; 0: the picking point only")
+      .range(0, 1);
+  c.param<double>("grip_slide_step_m", 0.004, "step of that search, m").range(1e-4, 1);
+  c.param<std::vector<double>>("head_clearance_m", std::vector<double>{},
+                               "per class id: how far the pads stay from the part's end farther from the picking "
+                               "point when sliding (a screw's head, whose picking point is the thread's centre), or "
+                               "from both ends for a class with grip_from_head_m, m; empty or missing class: 0")
+      .range(0, 1);
+  c.param<std::vector<double>>("grip_from_head_m", std::vector<double>{},
+                               "per class id: > 0: the grasp on the part's axis this far back from its head end (the "
+                               "end of its box's chord the detection's angle points to, after head_tail), m, instead "
+                               "of the picking point: a part held a known distance from its head goes into a socket "
+                               "at a known height; empty, missing class or 0: the picking point")
+      .range(0, 1);
   c.param<double>("jaw_margin_m", 0.01, "m the gripper opens wider than the part (station_pick's open_margin)")
       .range(0, 1);
   c.param<double>("jaw_length_m", 0.024, "a jaw's pad along the part's axis, m (OnRobot RG6: 24 mm)").range(0.001, 1);
@@ -90,6 +107,12 @@ void DetectionsToGrasps::start(NodeContext& ctx) {
       throw std::invalid_argument("parameter 'keep_in': area " + std::to_string(k / 4) + " needs x_min < x_max and y_min < y_max");
   if (!keep_in_.empty() && !(jaws_.opening > 0))
     throw std::invalid_argument("parameter 'keep_in' needs 'jaw_opening_m' (the jaws' sweep it checks)");
+  slide_m_ = p.get<double>("grip_slide_m");
+  slide_step_m_ = p.get<double>("grip_slide_step_m");
+  head_clearance_m_ = p.get<std::vector<double>>("head_clearance_m");
+  grip_from_head_m_ = p.get<std::vector<double>>("grip_from_head_m");
+  if (slide_m_ > 0 && !(jaws_.opening > 0))
+    throw std::invalid_argument("parameter 'grip_slide_m' needs 'jaw_opening_m' (the jaws' sweep it clears)");
   jaws_.length = p.get<double>("jaw_length_m");
   jaws_.thickness = p.get<double>("jaw_thickness_m");
 }
@@ -124,28 +147,81 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
     double distance;
     bool blocked;
   };
-  int blocked = 0, outside = 0;
+  int blocked = 0, outside = 0, slides = 0;
   std::vector<Ranked> ranked;
+  std::string why;  // per detection, for the debug log: what it got
+  const auto note = [&](std::size_t i, const Detection& d, const char* what) {
+    why += (why.empty() ? "" : ", ") + std::to_string(i) + " '" + d.label + "' " + what;
+  };
   for (std::size_t i = 0; i < dets.items.size(); ++i) {
     const Detection& d = dets.items[i];
-    if (d.score < min_score_) continue;
+    if (d.score < min_score_) {
+      note(i, d, "scored low");
+      continue;
+    }
     const double z = depth ? (*depth)[i] : std::numeric_limits<double>::quiet_NaN();
     PartGrasp g = part_grasp(d, i, K, *T, z, grasp_);
+    // grip_from_head_m: the grasp that far back from the part's head end, not at the picking point.
+    Detection at = d;
+    const double from_head = per_class(grip_from_head_m_, d.class_id, 0.0);
+    if (g.target && from_head > 0) {
+      at.rotated.center = point_from_head(d, from_head * px_per_m_at(*g.target, K, *T));
+      g = part_grasp(at, i, K, *T, z, grasp_);
+    }
     if (g.failure == PartGrasp::Failure::NoOrientation && log_.first("no orientation " + d.label))
       ctx.log(LogLevel::Info, "a '" + d.label + "' without an orientation (no lines in its box): not picked");
     if (g.failure == PartGrasp::Failure::TooWide && log_.first("wide " + d.label))
       ctx.log(LogLevel::Warn, "'" + d.label + "' needs " + std::to_string(g.width) + " m, wider than max_width: not picked");
-    if (g.target) {
-      const bool jaws = jaws_.opening > 0 && jaws_blocked(dets, i, *g.target, K, *T, jaws_);
-      blocked += jaws;
-      if (jaws && skip_blocked_) continue;
-      if (!keep_in_.empty() && !jaws_inside(*g.target, keep_in_, jaws_)) {
-        ++outside;
-        continue;
-      }
-      ranked.push_back(
-          {std::move(*g.target), std::isfinite(z) && z > 0 ? z : std::numeric_limits<double>::infinity(), jaws});
+    if (!g.target) {
+      note(i, d, g.failure == PartGrasp::Failure::NoOrientation ? "no orientation"
+                 : g.failure == PartGrasp::Failure::TooWide   ? "too wide"
+                                                              : "its ray misses the surface");
+      continue;
     }
+    // The picking point first; where its jaws are blocked or reach out of keep_in, the nearest place
+    // along the axis where they are clear (grip_slide_m).
+    std::vector<double> shifts{0.0};
+    const double ppm = slide_m_ > 0 ? px_per_m_at(*g.target, K, *T) : 0.0;
+    if (ppm > 0)
+      shifts = grip_shifts_px(at, slide_m_ * ppm, slide_step_m_ * ppm, jaws_.length * ppm,
+                              per_class(head_clearance_m_, d.class_id, 0.0) * ppm, from_head > 0);
+    bool jaws = false, inside = true;
+    double slid = 0;
+    for (const double s : shifts) {
+      std::optional<GraspTarget> here = g.target;
+      cv::Point2f c = at.rotated.center;
+      if (s != 0) {
+        const double a = d.rotated.angle * M_PI / 180.0;
+        Detection moved = at;
+        moved.rotated.center += cv::Point2f(static_cast<float>(s * std::cos(a)), static_cast<float>(s * std::sin(a)));
+        c = moved.rotated.center;
+        here = part_grasp(moved, i, K, *T, z, grasp_).target;
+        if (!here) continue;
+      }
+      const bool blocked_here = jaws_.opening > 0 && jaws_blocked(dets, i, c, *here, K, *T, jaws_);
+      const bool inside_here = keep_in_.empty() || jaws_inside(*here, keep_in_, jaws_);
+      if (s == 0 || (!blocked_here && inside_here)) {  // else the first place's grasp and flags stay
+        jaws = blocked_here;
+        inside = inside_here;
+        g.target = std::move(here);
+        slid = s;
+      }
+      if (!jaws && inside) break;
+    }
+    blocked += jaws;
+    if (jaws && skip_blocked_) {
+      note(i, d, "another part in the jaws' sweep");
+      continue;
+    }
+    if (!inside) {
+      ++outside;
+      note(i, d, "jaws outside keep_in");
+      continue;
+    }
+    if (slid != 0) ++slides;
+    note(i, d, jaws ? "target, jaws blocked" : slid != 0 ? "target, slid along its axis" : "target");
+    ranked.push_back(
+        {std::move(*g.target), std::isfinite(z) && z > 0 ? z : std::numeric_limits<double>::infinity(), jaws});
   }
   // Clear jaws first (jaw_opening_m), then the nearest (the top of a pile, [UR10e-binpick] §6's
   // two-shot run), then the best score.
@@ -154,9 +230,11 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
     return a.distance != b.distance ? a.distance < b.distance : a.target.score > b.target.score;
   });
   for (auto& r : ranked) out.targets.push_back(std::move(r.target));
+  if (!dets.items.empty()) ctx.log(LogLevel::Debug, std::to_string(dets.items.size()) + " detections: " + why);
   ctx.record("grasp_targets", static_cast<double>(out.targets.size()));
   if (jaws_.opening > 0) ctx.record("grasp_targets_blocked", blocked);
   if (!keep_in_.empty()) ctx.record("grasp_targets_outside", outside);
+  if (slide_m_ > 0) ctx.record("grasp_targets_slid", slides);
   ctx.emit("targets", std::move(out));
 }
 

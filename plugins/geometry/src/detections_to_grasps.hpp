@@ -25,6 +25,8 @@ class DetectionsToGrasps : public Node {
   JawParams jaws_;
   bool skip_blocked_ = false;
   std::vector<double> keep_in_;
+  double slide_m_ = 0, slide_step_m_ = 0.004;
+  std::vector<double> head_clearance_m_, grip_from_head_m_;
   OnceLog log_;
 };
 

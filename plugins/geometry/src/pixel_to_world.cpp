@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -77,11 +78,9 @@ std::optional<Eigen::Vector3d> pixel_on_plane(const CameraModel& K, cv::Point2d 
   return origin + s * ray;
 }
 
-namespace {
 double per_class(const std::vector<double>& v, int class_id, double fallback) {
   return class_id >= 0 && static_cast<std::size_t>(class_id) < v.size() ? v[static_cast<std::size_t>(class_id)] : fallback;
 }
-}  // namespace
 
 PartGrasp part_grasp(const Detection& d, std::size_t index, const CameraModel& K,
                      const Eigen::Isometry3d& target_T_camera, double depth, const PartGraspParams& p) {
@@ -183,12 +182,16 @@ cv::RotatedRect extent(const Detection& d) {
 // part there is either under a jaw or closed on with this one.
 bool jaws_blocked(const Detections& dets, std::size_t i, const GraspTarget& t, const CameraModel& K,
                   const Eigen::Isometry3d& target_T_camera, const JawParams& jaws) {
+  return jaws_blocked(dets, i, dets.items[i].rotated.center, t, K, target_T_camera, jaws);
+}
+
+bool jaws_blocked(const Detections& dets, std::size_t i, const cv::Point2f& at, const GraspTarget& t,
+                  const CameraModel& K, const Eigen::Isometry3d& target_T_camera, const JawParams& jaws) {
   const Detection& d = dets.items[i];
-  const double z = (target_T_camera.inverse() * t.pose.translation()).z();
-  if (!(z > 0)) return false;
-  const double px_per_m = 0.5 * (K.fx + K.fy) / z;
+  const double px_per_m = px_per_m_at(t, K, target_T_camera);
+  if (!(px_per_m > 0)) return false;
   const double opening = jaws.opening_for(t.width);
-  const cv::RotatedRect swept(d.rotated.center,
+  const cv::RotatedRect swept(at,
                               cv::Size2f(static_cast<float>(jaws.length * px_per_m),
                                          static_cast<float>((opening + 2 * jaws.thickness) * px_per_m)),
                               d.rotated.angle);
@@ -198,6 +201,39 @@ bool jaws_blocked(const Detections& dets, std::size_t i, const GraspTarget& t, c
     if (cv::rotatedRectangleIntersection(swept, extent(dets.items[j]), overlap) != cv::INTERSECT_NONE) return true;
   }
   return false;
+}
+
+double px_per_m_at(const GraspTarget& t, const CameraModel& K, const Eigen::Isometry3d& target_T_camera) {
+  const double z = (target_T_camera.inverse() * t.pose.translation()).z();
+  return z > 0 ? 0.5 * (K.fx + K.fy) / z : 0.0;
+}
+
+cv::Point2f point_from_head(const Detection& d, double from_head_px) {
+  if (!(d.rotated.size.area() > 0) || !(d.box.area() > 0)) return d.rotated.center;
+  const double a = d.rotated.angle * M_PI / 180.0;
+  const cv::Point2d u(std::cos(a), std::sin(a));
+  const auto [lo, hi] = box_chord(d.box, cv::Point2d(d.rotated.center), u);
+  if (!(hi > lo) || !(hi - lo > from_head_px)) return d.rotated.center;
+  return cv::Point2f(cv::Point2d(d.rotated.center) + (hi - from_head_px) * u);
+}
+
+std::vector<double> grip_shifts_px(const Detection& d, double max_px, double step_px, double pad_px,
+                                   double head_clearance_px, bool both_ends) {
+  std::vector<double> out{0.0};
+  if (!(d.rotated.size.area() > 0) || !(d.box.area() > 0) || !(max_px > 0) || !(step_px > 0)) return out;
+  // The part's extent along its axis: the chord [lo, hi] of its box through the picking point.
+  const double a = d.rotated.angle * M_PI / 180.0;
+  const auto [lo, hi] = box_chord(d.box, cv::Point2d(d.rotated.center), cv::Point2d(std::cos(a), std::sin(a)));
+  if (!(lo < 0 && hi > 0)) return out;
+  // The pads stay on the part, and off the end farther from the picking point (the head).
+  double from = lo + pad_px / 2, to = hi - pad_px / 2;
+  const double clear = std::max(0.0, head_clearance_px);
+  if (both_ends || hi > -lo) to -= clear;
+  if (both_ends || hi <= -lo) from += clear;
+  for (int k = 1; k * step_px <= max_px + 1e-9; ++k)
+    for (const double s : {k * step_px, -k * step_px})
+      if (s >= from && s <= to) out.push_back(s);
+  return out;
 }
 
 // The corners of the jaws' sweep (jaw_length_m along the part, the opening and both jaws across)

@@ -59,6 +59,9 @@ cv::Point2d undistort_pixel(const CameraModel& K, cv::Point2d px);
 // (one shot), or, with a finite depth (the part's top along the optical axis, two shots), the ray's
 // point `height` below that top. Tool z down, x along the part the way the detection's angle
 // points, the fingers closing along y; width = the class's width + width_margin.
+// v[class_id] where the list has it, else `fallback` (the per-class parameters' rule).
+double per_class(const std::vector<double>& v, int class_id, double fallback);
+
 struct PartGraspParams {
   double surface_z = 0;
   std::vector<double> heights, widths;  // per class id; missing: the defaults
@@ -84,6 +87,27 @@ struct JawParams {
 // in pixels at the grasp's distance from the camera.
 bool jaws_blocked(const Detections& dets, std::size_t i, const GraspTarget& t, const CameraModel& K,
                   const Eigen::Isometry3d& target_T_camera, const JawParams& jaws);
+// The same with the jaws at `at` (pixels, on detection i's axis) instead of its picking point.
+bool jaws_blocked(const Detections& dets, std::size_t i, const cv::Point2f& at, const GraspTarget& t,
+                  const CameraModel& K, const Eigen::Isometry3d& target_T_camera, const JawParams& jaws);
+// Pixels per metre at the distance of grasp `t` from the camera; 0 when it lies behind it.
+double px_per_m_at(const GraspTarget& t, const CameraModel& K, const Eigen::Isometry3d& target_T_camera);
+
+// Where else along a part's axis the jaws may close when they are blocked at its picking point: the
+// shifts (px along detection `d`'s rotated.angle) to try in order: 0 first, then step_px, -step_px,
+// 2 step_px, ... up to max_px each way, each keeping the pads (pad_px along the axis) on the part:
+// within the chord of d's box through the picking point, and head_clearance_px clear of its head end:
+// the end farther from the picking point (a screw's head, whose picking point is the thread's centre,
+// [UR10e-binpick] §3.6), or with both_ends of either end (a grasp at the part's middle: its head
+// may lie either way, as head_tail is often wrong in a full bin). Only {0} for a detection without
+// an orientation or a box.
+std::vector<double> grip_shifts_px(const Detection& d, double max_px, double step_px, double pad_px,
+                                   double head_clearance_px, bool both_ends = false);
+
+// The point on detection d's axis `from_head_px` back from its head end (the end of its box's chord
+// through the picking point that its angle points to); the picking point itself when d has no
+// orientation, no box, or the chord is shorter.
+cv::Point2f point_from_head(const Detection& d, double from_head_px);
 // Whether the corners of that sweep (target frame) all lie in one of `areas` (x_min, y_min, x_max,
 // y_max each).
 bool jaws_inside(const GraspTarget& t, const std::vector<double>& areas, const JawParams& jaws);

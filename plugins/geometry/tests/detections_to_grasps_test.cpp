@@ -2,6 +2,7 @@
 // depth (two shots), the part's image axis becomes the tool's x axis; bad input names the port.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <mutex>
 #include <opencv2/calib3d.hpp>
@@ -233,6 +234,118 @@ TEST(DetectionsToGrasps, PartsWithAnotherWhereAJawGoesComeLast) {
   ASSERT_TRUE(run(false, {"grasps.jaw_opening_m=0.04", "grasps.blocked=skip"}).result.ok);
   ASSERT_EQ(g_out.at(0).targets.size(), 1u);
   EXPECT_EQ(g_out[0].targets[0].object_id, "screw_2");
+}
+
+// The slide's candidates on a part lying along image x: its box 100 px long, the picking point 20 px
+// from the tail end (a screw's thread centre): 0 first, then alternately head- and tailwards, the
+// pads (24 px) kept inside the box and 10 px off the head end.
+TEST(GripSlide, ShiftsKeepThePadsOnThePartAndOffItsHead) {
+  gf::Detection d;
+  d.box = cv::Rect2d(100, 200, 100, 12);
+  d.rotated = cv::RotatedRect(cv::Point2f(120, 206), cv::Size2f(100, 12), 0.f);
+  // from -20 + 12 = -8 to 80 - 12 - 10 = 58
+  const std::vector<double> s = geo::grip_shifts_px(d, 60, 5, 24, 10);
+  const std::vector<double> want{0, 5, -5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 55};
+  EXPECT_EQ(s, want);
+  // The head the other way: the picking point 20 px from the box's right end.
+  d.rotated.center = cv::Point2f(180, 206);
+  const std::vector<double> mirrored = geo::grip_shifts_px(d, 60, 5, 24, 10);
+  std::vector<double> neg;
+  for (double v : want) neg.push_back(v == 0 ? 0 : -v);
+  std::sort(neg.begin() + 1, neg.end(), [](double a, double b) { return std::abs(a) != std::abs(b) ? std::abs(a) < std::abs(b) : a > b; });
+  EXPECT_EQ(mirrored, neg);
+  // both_ends (a grasp at the middle, the head either way): 10 px off each end: from -68 + 10 to
+  // 8 - 10, and with the point 20 px from the left end from -8 + 10 to 68 - 10.
+  const std::vector<double> both = geo::grip_shifts_px(d, 60, 5, 24, 10, true);
+  EXPECT_EQ(both, (std::vector<double>{0, -5, -10, -15, -20, -25, -30, -35, -40, -45, -50, -55}));
+  d.rotated.center = cv::Point2f(120, 206);
+  EXPECT_EQ(geo::grip_shifts_px(d, 60, 5, 24, 10, true),
+            (std::vector<double>{0, 5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 55}));
+  // A diagonal part: the chord through the point, not the box's width.
+  d.box = cv::Rect2d(0, 0, 100, 100);
+  d.rotated = cv::RotatedRect(cv::Point2f(50, 50), cv::Size2f(141, 12), 45.f);
+  const std::vector<double> diag = geo::grip_shifts_px(d, 100, 10, 20, 0);
+  EXPECT_DOUBLE_EQ(*std::max_element(diag.begin(), diag.end()), 60);  // 70.7 - 10
+  EXPECT_DOUBLE_EQ(*std::min_element(diag.begin(), diag.end()), -60);
+  // No orientation, a point outside its box, or no slide: the picking point only.
+  d.rotated.size = cv::Size2f(0, 0);
+  EXPECT_EQ(geo::grip_shifts_px(d, 60, 5, 24, 10), std::vector<double>{0});
+  d.rotated = cv::RotatedRect(cv::Point2f(150, 50), cv::Size2f(141, 12), 0.f);
+  EXPECT_EQ(geo::grip_shifts_px(d, 60, 5, 24, 10), std::vector<double>{0});
+  d.rotated.center = cv::Point2f(50, 50);
+  EXPECT_EQ(geo::grip_shifts_px(d, 0, 5, 24, 10), std::vector<double>{0});
+}
+
+// A screw with another lying across its picking point's jaws: without grip_slide_m it is skipped;
+// with it the grasp moves along the screw's axis, away from the other, staying on the shank. The
+// other's own jaws are clear at its picking point: it is a target either way.
+TEST(DetectionsToGrasps, BlockedJawsSlideAlongThePartToWhereTheyAreClear) {
+  const auto K = wrist(false);
+  const Eigen::Vector3d p(0.60, -0.25, 0.014);
+  gf::Detection s = screw(K, p, 0.0);  // its head towards base +x
+  // The screw's extent: 68 mm along base x, its picking point 15 mm from the centre towards the tail.
+  const Eigen::Vector3d tail_end = p - Eigen::Vector3d(0.019, 0, 0), head_end = p + Eigen::Vector3d(0.049, 0, 0);
+  const cv::Point2d te = image_of(K, tail_end), he = image_of(K, head_end);
+  s.box = cv::Rect2d(std::min(te.x, he.x) - 6, std::min(te.y, he.y), std::abs(he.x - te.x) + 12, std::abs(he.y - te.y));
+  s.rotated.size = cv::Size2f(static_cast<float>(s.box.height), 14.f);
+  // Another screw across the jaws at the picking point: 15 mm to the screw's side, lying along
+  // base y, its near end 2 cm past the screw's tail along x, reaching 1 cm headwards.
+  gf::Detection other = screw(K, p + Eigen::Vector3d(-0.005, 0.03, 0), M_PI / 2);
+  const cv::Point2d oc = image_of(K, p + Eigen::Vector3d(-0.005, 0.03, 0));
+  other.rotated = cv::RotatedRect(cv::Point2f(float(oc.x), float(oc.y)), cv::Size2f(110, 14), 0.f);
+  other.box = cv::Rect2d(oc.x - 55, oc.y - 7, 110, 14);
+  prepare(K, {s, other});
+  auto r = run(false, {"grasps.jaw_opening_m=0.018", "grasps.blocked=skip"});
+  ASSERT_TRUE(r.result.ok) << r.result.error;
+  ASSERT_EQ(g_out.size(), 1u);
+  ASSERT_EQ(g_out[0].targets.size(), 1u);
+  EXPECT_EQ(g_out[0].targets[0].object_id, "screw_1");
+  r = run(false, {"grasps.jaw_opening_m=0.018", "grasps.blocked=skip", "grasps.grip_slide_m=0.03",
+                  "grasps.head_clearance_m=[0.008]"});
+  ASSERT_TRUE(r.result.ok) << r.result.error;
+  ASSERT_EQ(g_out.size(), 1u);
+  ASSERT_EQ(g_out[0].targets.size(), 2u);
+  const gf::GraspTarget& t = g_out[0].targets[0];
+  EXPECT_EQ(t.object_id, "screw_0");
+  const Eigen::Vector3d at = t.pose.translation();
+  // Headwards (+x) on the screw's axis, far enough for the 19 mm the jaw reaches from the axis to
+  // pass the other's end, the pads off the head (at most 49 - 12 - 8 = 29 mm from the point).
+  EXPECT_NEAR(at.y(), p.y(), 1e-3);
+  EXPECT_GT(at.x() - p.x(), 0.0);
+  EXPECT_LE(at.x() - p.x(), 0.029 + 1e-3);
+  EXPECT_EQ(r.result.report.metrics.at("grasp_targets_slid").mean, 1.0);
+  // Without room to slide (a head clearance that leaves none) it is skipped again.
+  r = run(false, {"grasps.jaw_opening_m=0.018", "grasps.blocked=skip", "grasps.grip_slide_m=0.03",
+                  "grasps.head_clearance_m=[0.04]"});
+  ASSERT_TRUE(r.result.ok) << r.result.error;
+  ASSERT_EQ(g_out.at(0).targets.size(), 1u);
+  EXPECT_EQ(g_out[0].targets[0].object_id, "screw_1");
+  // grip_slide_m needs the jaws' sweep.
+  EXPECT_FALSE(run(false, {"grasps.grip_slide_m=0.03"}).result.ok);
+}
+
+// grip_from_head_m: the grasp a set distance back from the head end of the part's box, wherever the
+// picking point fell (here 15 mm off the screw's centre towards its tail, its head 49 mm ahead of it),
+// for a screw lying either way; a class without a value keeps its picking point.
+TEST(DetectionsToGrasps, GripFromTheHeadEndOfThePartsBox) {
+  const auto K = wrist(false);
+  const Eigen::Vector3d p(0.60, -0.25, 0.014);
+  for (const double yaw : {0.0, M_PI, 0.6}) {
+    const Eigen::Vector3d ax(std::cos(yaw), std::sin(yaw), 0);
+    gf::Detection s = screw(K, p, yaw);
+    const cv::Point2d te = image_of(K, p - 0.019 * ax), he = image_of(K, p + 0.049 * ax);
+    s.box = cv::Rect2d(std::min(te.x, he.x), std::min(te.y, he.y), std::max(1.0, std::abs(he.x - te.x)),
+                       std::max(1.0, std::abs(he.y - te.y)));
+    gf::Detection lighter = s;
+    lighter.class_id = 1;
+    lighter.label = "lighter";
+    prepare(K, {s, lighter});
+    const auto r = run(false, {"grasps.grip_from_head_m=[0.034]"});
+    ASSERT_TRUE(r.result.ok) << r.result.error;
+    ASSERT_EQ(g_out.at(0).targets.size(), 2u);
+    EXPECT_LT((g_out[0].targets[0].pose.translation() - (p + 0.015 * ax)).norm(), 1e-3) << yaw;
+    EXPECT_LT((g_out[0].targets[1].pose.translation() - Eigen::Vector3d(p.x(), p.y(), 0.0165)).norm(), 2e-4) << yaw;
+  }
 }
 
 TEST(DetectionsToGrasps, PartsWithoutOrientationOrTooWideGetNoTarget) {

@@ -102,6 +102,10 @@ class CannyHoughOrientation : public gf::Node {
     c.param<double>("hough_theta_deg", 0.5, "Hough angle resolution, degrees").range(0.01, 10);
     c.param<double>("max_line_gap_px", 2.0, "largest gap joined within one line, px (wider: false lines through the thread)").range(0, 1e4);
     c.param<bool>("refine", true, "least-squares refit of each line to its edge pixels");
+    c.param<double>("join_gap_px", 0.0,
+                    "> 0: collinear segments (4°, ends within 3 px) with gaps of at most this are one line before eq. 4.2's "
+                    "length check (a screw's outline breaks where its thread starts); 0: each segment alone")
+        .range(0, 1e4);
     c.param<double>("outlier_deg", 10.0, "lines further than this from the dominant direction are outliers")
         .range(0.1, 90);
     c.param<std::string>("picking_point", "lines",
@@ -118,6 +122,7 @@ class CannyHoughOrientation : public gf::Node {
     params_.hough.theta_deg = p.get<double>("hough_theta_deg");
     params_.hough.max_line_gap_px = p.get<double>("max_line_gap_px");
     params_.hough.refine = p.get<bool>("refine");
+    params_.hough.join_gap_px = p.get<double>("join_gap_px");
     params_.outlier_deg = p.get<double>("outlier_deg");
     params_.picking = p.get<std::string>("picking_point") == "box_centre" ? ori::PickingPoint::BoxCentre
                                                                          : ori::PickingPoint::Lines;
@@ -229,12 +234,29 @@ class HeadTailNode : public gf::Node {
                                       "labels whose head is the half with MORE lines (a lighter's metal top, a "
                                       "pen's cap have more edges than their plain body); the paper's rule, for "
                                       "screws, is the other way");
+    c.param<std::vector<std::string>>("head_darker", std::vector<std::string>{},
+                                      "labels whose head is told by shade, not lines: the darker end of the part "
+                                      "(a pen's dark cap); before head_busier");
+    c.param<std::vector<std::string>>("head_brighter", std::vector<std::string>{},
+                                      "labels whose head is the brighter end of the part (a lighter's metal top on "
+                                      "a red body); before head_busier");
+    c.param<double>("shade_end_fraction", 0.15, "the share of the part's length at each end whose shade is compared")
+        .range(0.01, 0.5);
+    c.param<double>("shade_min_difference", 8.0, "grey levels the ends must differ by, else the head is unknown")
+        .range(0, 255);
     return c;
   }
 
   void start(gf::NodeContext& ctx) override {
     const auto& p = ctx.params();
     head_busier_ = p.get<std::vector<std::string>>("head_busier");
+    head_darker_ = p.get<std::vector<std::string>>("head_darker");
+    head_brighter_ = p.get<std::vector<std::string>>("head_brighter");
+    shade_end_ = p.get<double>("shade_end_fraction");
+    shade_min_ = p.get<double>("shade_min_difference");
+    for (const auto& l : head_darker_)
+      if (std::find(head_brighter_.begin(), head_brighter_.end(), l) != head_brighter_.end())
+        throw std::invalid_argument("parameters 'head_darker'/'head_brighter': label '" + l + "' is in both");
     params_.canny = read_canny(p);
     params_.mode = p.get<std::string>("count") == "edge_pixels" ? ori::CountMode::EdgePixels : ori::CountMode::Lines;
     params_.hough.threshold = p.get<int>("hough_threshold");
@@ -247,6 +269,7 @@ class HeadTailNode : public gf::Node {
     gf::Detections out = ctx.in<gf::Detections>("detections");
     std::vector<double> confidence(out.items.size(), 0.0);
     const cv::Mat src = edge_source(img, params_.canny);
+    const cv::Mat grey = head_darker_.empty() && head_brighter_.empty() ? cv::Mat() : gray_of(img);
     if (src.empty() && !out.items.empty())
       ctx.log(gf::LogLevel::Warn, "empty image: detections passed on, head unknown");
     for (std::size_t i = 0; i < out.items.size() && !src.empty(); ++i) {
@@ -255,15 +278,18 @@ class HeadTailNode : public gf::Node {
         ctx.record("head_tail_known", 0.0);
         continue;  // no orientation to resolve: canny_hough_orientation already said why
       }
-      const ori::HeadTail h = ori::head_tail(src, search_box(d), d.rotated.angle, params_);
+      const auto listed = [&](const std::vector<std::string>& v) { return std::find(v.begin(), v.end(), d.label) != v.end(); };
+      const bool darker = listed(head_darker_), by_shade = darker || listed(head_brighter_);
+      const ori::HeadTail h = by_shade ? ori::head_by_shade(grey, search_box(d), d.rotated, darker, shade_end_, shade_min_)
+                                       : ori::head_tail(src, search_box(d), d.rotated.angle, params_);
       ctx.record("head_tail_known", h.known ? 1.0 : 0.0);
       if (!h.known) {
-        ctx.log(gf::LogLevel::Warn, "detection " + std::to_string(i) + " ('" + d.label +
-                                        "'): head unknown (no lines, or as many in both halves)");
+        ctx.log(gf::LogLevel::Warn, "detection " + std::to_string(i) + " ('" + d.label + "'): head unknown (" +
+                                        (by_shade ? "its ends have the same shade" : "no lines, or as many in both halves") + ")");
         continue;
       }
       ctx.record("head_tail_confidence", h.confidence);
-      const bool busier = std::find(head_busier_.begin(), head_busier_.end(), d.label) != head_busier_.end();
+      const bool busier = !by_shade && listed(head_busier_);
       d.rotated.angle = static_cast<float>(busier ? ori::wrap_dir_deg(h.head_deg + 180) : h.head_deg);
       confidence[i] = h.confidence;
     }
@@ -273,7 +299,8 @@ class HeadTailNode : public gf::Node {
 
  private:
   ori::HeadTailParams params_;
-  std::vector<std::string> head_busier_;
+  std::vector<std::string> head_busier_, head_darker_, head_brighter_;
+  double shade_end_ = 0.15, shade_min_ = 8;
 };
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <opencv2/imgproc.hpp>
 #include "graspflow/math.hpp"
+#include "graspflow/types/detections.hpp"
 
 namespace graspflow::orientation {
 namespace {
@@ -61,6 +62,41 @@ Line refine_line(const Line& l, const std::vector<cv::Point>& edge_px) {
   return Line{c + v * ta, c + v * tb};
 }
 
+// Segments on one line (within 4° of the longest of them, both ends within 3 px of its line) joined where their gap along
+// it is at most `gap`; each result spans its pieces' extent on the longest piece's line.
+std::vector<Line> join_collinear(std::vector<Line> segs, double gap) {
+  std::sort(segs.begin(), segs.end(), [](const Line& a, const Line& b) { return a.length() > b.length(); });
+  std::vector<bool> used(segs.size(), false);
+  std::vector<Line> out;
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    if (used[i]) continue;
+    used[i] = true;
+    const Line& s = segs[i];
+    const double len = s.length();
+    if (len < 1e-9) continue;
+    const cv::Point2d u = (s.b - s.a) / len, n(-u.y, u.x);
+    double lo = 0, hi = len;
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (std::size_t j = i + 1; j < segs.size(); ++j) {
+        if (used[j]) continue;
+        const Line& t = segs[j];
+        if (std::abs(axis_diff_deg(t.angle_deg(), s.angle_deg())) > 4.0) continue;
+        if (std::abs((t.a - s.a).dot(n)) > 3.0 || std::abs((t.b - s.a).dot(n)) > 3.0) continue;
+        double t0 = (t.a - s.a).dot(u), t1 = (t.b - s.a).dot(u);
+        if (t0 > t1) std::swap(t0, t1);
+        if (t0 > hi + gap || t1 < lo - gap) continue;
+        lo = std::min(lo, t0);
+        hi = std::max(hi, t1);
+        used[j] = true;
+        grew = true;
+      }
+    }
+    out.push_back(Line{s.a + u * lo, s.a + u * hi});
+  }
+  return out;
+}
+
 std::vector<Line> hough(const cv::Mat& edges, const cv::Point& offset, const HoughParams& h) {
   std::vector<cv::Vec4i> raw;
   if (cv::countNonZero(edges) == 0) return {};
@@ -68,17 +104,23 @@ std::vector<Line> hough(const cv::Mat& edges, const cv::Point& offset, const Hou
   // 45° has |dx| = 68. It is asked for every line that can be long enough (|dx| or |dy| at least
   // min / sqrt 2), and the Euclidean length of eq. 4.2 is applied below.
   const double min_len = std::max(0.0, h.min_length_px);
+  const bool join = h.join_gap_px > 0;
+  // Joined pieces may each be short: a quarter of the length is asked of them.
   cv::HoughLinesP(edges, raw, std::max(0.1, h.rho_px), std::max(0.01, h.theta_deg) * kDeg, std::max(1, h.threshold),
-                  std::floor(min_len / std::sqrt(2.0)), std::max(0.0, h.max_line_gap_px));
+                  std::floor((join ? min_len / 4 : min_len) / std::sqrt(2.0)), std::max(0.0, h.max_line_gap_px));
   std::vector<cv::Point> px;
   if (h.refine) {
     cv::findNonZero(edges, px);
     for (auto& p : px) p += offset;
   }
+  std::vector<Line> segs;
+  segs.reserve(raw.size());
+  for (const auto& r : raw)
+    segs.push_back(Line{cv::Point2d(r[0] + offset.x, r[1] + offset.y), cv::Point2d(r[2] + offset.x, r[3] + offset.y)});
+  if (join) segs = join_collinear(std::move(segs), h.join_gap_px);
   std::vector<Line> out;
-  out.reserve(raw.size());
-  for (const auto& r : raw) {
-    Line l{cv::Point2d(r[0] + offset.x, r[1] + offset.y), cv::Point2d(r[2] + offset.x, r[3] + offset.y)};
+  out.reserve(segs.size());
+  for (const auto& l : segs) {
     if (l.length() + 1e-9 < min_len) continue;
     out.push_back(h.refine ? refine_line(l, px) : l);
   }
@@ -244,25 +286,6 @@ double median_angle(const std::vector<Line>& lines) {
 
 // ---- axis and picking point -----------------------------------------------------------------
 
-namespace {
-// Parameter range [t0, t1] of p + t * u inside the rectangle (slab method); empty: t0 > t1.
-std::pair<double, double> chord(const cv::Point2d& p, const cv::Point2d& u, const cv::Rect2d& r) {
-  double t0 = -std::numeric_limits<double>::infinity(), t1 = std::numeric_limits<double>::infinity();
-  const double lo[2] = {r.x, r.y}, hi[2] = {r.x + r.width, r.y + r.height}, pp[2] = {p.x, p.y}, uu[2] = {u.x, u.y};
-  for (int k = 0; k < 2; ++k) {
-    if (std::abs(uu[k]) < 1e-12) {
-      if (pp[k] < lo[k] || pp[k] > hi[k]) return {1, 0};
-      continue;
-    }
-    double a = (lo[k] - pp[k]) / uu[k], b = (hi[k] - pp[k]) / uu[k];
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-  }
-  return {t0, t1};
-}
-}  // namespace
-
 Axis axis_and_picking_point(const std::vector<Line>& lines, double angle_deg, const cv::Rect2d& box, PickingPoint mode,
                             const std::vector<cv::Point>& edge_px) {
   if (lines.empty()) throw std::invalid_argument("axis_and_picking_point: no lines");
@@ -310,7 +333,7 @@ Axis axis_and_picking_point(const std::vector<Line>& lines, double angle_deg, co
     c += u * (bc - c).dot(u);  // the box centre's foot on the axis
   }
   ax.picking_point = c;
-  const auto [t0, t1] = chord(c, u, box);
+  const auto [t0, t1] = box_chord(box, c, u);
   ax.along_px = t1 > t0 ? t1 - t0 : 0;
   return ax;
 }
@@ -367,6 +390,43 @@ HeadTail head_tail(const cv::Mat& gray, const cv::Rect2d& box, double axis_deg, 
   r.head_count = head_plus ? plus : minus;
   r.tail_count = head_plus ? minus : plus;
   r.confidence = 1.0 - static_cast<double>(r.head_count) / static_cast<double>(r.tail_count);
+  return r;
+}
+
+HeadTail head_by_shade(const cv::Mat& image, const cv::Rect2d& box, const cv::RotatedRect& part, bool head_darker,
+                       double end_fraction, double min_difference) {
+  HeadTail r;
+  r.head_deg = wrap_axis_deg(part.angle);
+  if (image.empty() || !std::isfinite(part.angle) || !(part.size.area() > 0)) return r;
+  const cv::Mat gray = to_gray(image);
+  const cv::Point2d c(part.center), u(std::cos(r.head_deg * kDeg), std::sin(r.head_deg * kDeg)), n(-u.y, u.x);
+  const cv::Rect roi = clip_to_image(box, gray.size());
+  if (roi.area() == 0) return r;
+  const auto [t0, t1] = box_chord(cv::Rect2d(roi), c, u);
+  if (!(t1 > t0)) return r;
+  const double end = std::clamp(end_fraction, 0.01, 0.5) * (t1 - t0);
+  const double half_width = std::max(2.0, part.size.height / 2.0);
+  double sum[2] = {0, 0};
+  int count[2] = {0, 0};
+  for (int y = roi.y; y < roi.y + roi.height; ++y) {
+    const uchar* row = gray.ptr<uchar>(y);
+    for (int x = roi.x; x < roi.x + roi.width; ++x) {
+      const cv::Point2d q = cv::Point2d(x, y) - c;
+      if (std::abs(q.dot(n)) > half_width) continue;
+      const double t = q.dot(u);
+      const int side = t >= t1 - end ? 1 : t <= t0 + end ? 0 : -1;  // 1: the end along +u
+      if (side < 0) continue;
+      sum[side] += row[x];
+      ++count[side];
+    }
+  }
+  if (count[0] == 0 || count[1] == 0) return r;
+  const double plus = sum[1] / count[1], minus = sum[0] / count[0];
+  if (std::abs(plus - minus) < min_difference) return r;
+  r.known = true;
+  const bool head_plus = head_darker ? plus < minus : plus > minus;
+  r.head_deg = wrap_dir_deg(head_plus ? r.head_deg : r.head_deg + 180);
+  r.confidence = std::abs(plus - minus) / 255.0;
   return r;
 }
 

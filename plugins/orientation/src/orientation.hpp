@@ -64,6 +64,10 @@ struct HoughParams {
   // Refit each segment's angle to the edge pixels within 1 px of it (least squares): the Hough
   // segment's endpoints are whole pixels, which over a short line is a degree or more.
   bool refine = true;
+  // > 0: collinear segments (within 4°, both ends within 3 px of one line) whose gap along it is at most this
+  // are joined into one before the length check: a screw's outline is broken where its thread
+  // starts, and each piece alone can be shorter than eq. 4.2 asks. 0: each segment on its own.
+  double join_gap_px = 0;
 };
 
 // Edges of `gray` (CV_8UC1; CV_8UC3 is converted as BGR) inside `box` (clipped to the image).
@@ -160,5 +164,14 @@ struct HeadTail {
 // Splits `box` (clipped to the image) through its centre, across the axis at `axis_deg`, and counts
 // lines (by their midpoints) or edge pixels on either side; the side with more is the tail.
 HeadTail head_tail(const cv::Mat& gray, const cv::Rect2d& box, double axis_deg, const HeadTailParams& p);
+
+// The head of a part whose ends differ in shade, not in texture (a pen's dark cap, a lighter's metal
+// top): the mean grey of each end of the part, `end_fraction` of the chord of `box` through
+// part.center along part.angle, within part.size.height / 2 of the axis (at least 2 px); the head is
+// the darker end (or the brighter with head_darker false). Unknown when the ends differ by less
+// than `min_difference` grey levels; confidence = the difference / 255. A colour image is taken as
+// BGR.
+HeadTail head_by_shade(const cv::Mat& image, const cv::Rect2d& box, const cv::RotatedRect& part, bool head_darker,
+                       double end_fraction = 0.15, double min_difference = 8);
 
 }  // namespace graspflow::orientation

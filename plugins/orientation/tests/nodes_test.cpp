@@ -161,6 +161,58 @@ TEST(OrientationNodes, ColourEdgesMarginsClassLengthsAndBusierHeads) {
   EXPECT_LT(std::abs(ori::wrap_dir_deg(head("{colour_edges: true, head_busier: [lighter]}"))), 2.0);
 }
 
+// head_darker / head_brighter: a pen (white body, dark blue cap) and a lighter (red body, a plain
+// metal top: no lines to count) drawn on the bin at several angles, the head at the cap and at the top.
+TEST(OrientationNodes, HeadsToldByTheShadeOfTheirEnds) {
+  for (const double head_deg : {0.0, 35.0, 90.0, 150.0, -120.0}) {
+    cv::Mat m(320, 320, CV_8UC3, cv::Scalar(140, 89, 51));
+    const cv::Point2d c(160, 160), u(std::cos(head_deg * M_PI / 180), std::sin(head_deg * M_PI / 180));
+    const auto at = [&](double t) { return cv::Point(cvRound(c.x + t * u.x), cvRound(c.y + t * u.y)); };
+    // The pen: 130 px, 19 px thick, its last 25 px the cap; the lighter beside it along the same axis.
+    cv::line(m, at(-65), at(40), cv::Scalar(230, 240, 240), 19);
+    cv::line(m, at(40), at(65), cv::Scalar(150, 25, 12), 19);
+    Image img = image(m);
+    img.encoding = "bgr8";
+    Detection pen = detection(cv::boundingRect(std::vector<cv::Point>{at(-75), at(75)}), "marker");
+    pen.box = (pen.box - cv::Point2d(10, 10)) + cv::Size2d(20, 20);
+    pen.rotated = cv::RotatedRect(cv::Point2f(c), cv::Size2f(130, 19), static_cast<float>(ori::wrap_axis_deg(head_deg)));
+    Detections dets;
+    dets.items = {pen};
+    auto head = [&](const std::string& params) {
+      testing::NodeRunner n("head_tail", {GRASPFLOW_PLUGIN_DIR});
+      n.params(params).push<Image>("image", img, 1).push<Detections>("detections", dets, 1);
+      const auto r = n.run();
+      EXPECT_TRUE(r.ok) << r.error;
+      return n.outputs("detections").at(0).get<Detections>().items[0].rotated.angle;
+    };
+    EXPECT_LT(std::abs(ori::wrap_dir_deg(head("{head_darker: [marker]}") - head_deg)), 1.0) << head_deg;
+    EXPECT_LT(std::abs(ori::wrap_dir_deg(head("{head_brighter: [marker]}") - head_deg - 180)), 1.0) << head_deg;
+    // The lighter: red body, its metal top (the head) brighter.
+    cv::line(m, at(-65), at(55), cv::Scalar(25, 25, 217), 25);
+    cv::line(m, at(55), at(65), cv::Scalar(170, 165, 160), 23);
+    dets.items[0].label = "lighter";
+    EXPECT_LT(std::abs(ori::wrap_dir_deg(head("{head_brighter: [lighter]}") - head_deg)), 1.0) << head_deg;
+  }
+  // Ends of one shade: unknown (the axis kept, logged); a label in both lists is an error at start.
+  cv::Mat m(320, 320, CV_8UC3, cv::Scalar(140, 89, 51));
+  cv::line(m, {95, 160}, {225, 160}, cv::Scalar(230, 240, 240), 19);
+  Image img = image(m);
+  img.encoding = "bgr8";
+  Detections dets;
+  dets.items = {detection({85, 140, 150, 40}, "marker")};
+  dets.items[0].rotated = cv::RotatedRect(cv::Point2f(160, 160), cv::Size2f(130, 19), 0.f);
+  testing::NodeRunner n("head_tail", {GRASPFLOW_PLUGIN_DIR});
+  n.params("{head_darker: [marker]}").push<Image>("image", img, 1).push<Detections>("detections", dets, 1);
+  ASSERT_TRUE(n.run().ok);
+  EXPECT_EQ(n.outputs("confidence").at(0).get<std::vector<double>>().at(0), 0.0);
+  EXPECT_TRUE(logged(n, "same shade"));
+  testing::NodeRunner both("head_tail", {GRASPFLOW_PLUGIN_DIR});
+  both.params("{head_darker: [marker], head_brighter: [marker]}").push<Image>("image", img, 1).push<Detections>("detections", dets, 1);
+  const auto r = both.run();
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("is in both"), std::string::npos) << r.error;
+}
+
 TEST(OrientationNodes, DepthGivesEq42ItsDistance) {
   const Scene s = scene();
   DepthImage depth;

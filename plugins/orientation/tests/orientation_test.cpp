@@ -218,5 +218,39 @@ TEST(Orientation, RotatedBoxKeepsOnlyEdgesInside) {
   EXPECT_TRUE(ori::lines_in_box(img, beside, ori::CannyParams{}, h).empty());
 }
 
+// A bar whose outline steps out by 2 px and breaks for 4 px a little past its middle (a screw's shank
+// where its thread starts), at several angles: no single segment reaches 84 px, so without
+// join_gap_px there is no line; with it the pieces are one line along the bar; pieces further apart
+// than join_gap_px are not joined.
+TEST(Orientation, CollinearPiecesAreJoinedIntoOneLine) {
+  for (const double deg : {0.0, 17.0, -40.0, 90.0}) {
+    cv::Mat img = bin_image();
+    const cv::Point2d c(160, 160), u(std::cos(deg * M_PI / 180), std::sin(deg * M_PI / 180)), n(-u.y, u.x);
+    const auto at = [&](double t, double w) { return cv::Point(cvRound(c.x + t * u.x + w * n.x), cvRound(c.y + t * u.y + w * n.y)); };
+    const auto bar = [&](double t0, double t1, double w) {
+      std::vector<cv::Point> q{at(t0, -w), at(t1, -w), at(t1, w), at(t0, w)};
+      cv::fillConvexPoly(img, q, cv::Scalar(200));
+    };
+    bar(-60, 8, 6);   // the plain shank, 68 px
+    bar(12, 60, 8);   // the thread, 2 px wider, after a 4 px gap
+    ori::HoughParams h;
+    h.min_length_px = 84;  // 0.7 of the 120 px part
+    const cv::Rect2d box(cv::boundingRect(std::vector<cv::Point>{at(-66, -14), at(66, -14), at(66, 14), at(-66, 14)}));
+    EXPECT_TRUE(ori::lines_in_box(img, box, ori::CannyParams{}, h).empty()) << deg;
+    h.join_gap_px = 8;
+    const auto lines = ori::lines_in_box(img, box, ori::CannyParams{}, h);
+    ASSERT_FALSE(lines.empty()) << deg;
+    for (const auto& l : lines) {
+      EXPECT_GE(l.length(), 84.0) << deg;
+      EXPECT_LT(std::abs(ori::axis_diff_deg(l.angle_deg(), deg)), 1.5) << deg;
+    }
+    // Pieces 20 px apart, wider than join_gap_px, stay apart.
+    img = bin_image();
+    bar(-60, 0, 6);
+    bar(20, 60, 8);
+    EXPECT_TRUE(ori::lines_in_box(img, box, ori::CannyParams{}, h).empty()) << deg;
+  }
+}
+
 }  // namespace
 }  // namespace graspflow::test
