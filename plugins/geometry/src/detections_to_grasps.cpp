@@ -14,6 +14,7 @@
 // across the part. A parallel gripper does not care about x's sign; the station strategy does.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "detections_to_grasps.hpp"
 #include "graspflow/types/image.hpp"
@@ -161,13 +162,6 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
     }
     const double z = depth ? (*depth)[i] : std::numeric_limits<double>::quiet_NaN();
     PartGrasp g = part_grasp(d, i, K, *T, z, grasp_);
-    // grip_from_head_m: the grasp that far back from the part's head end, not at the picking point.
-    Detection at = d;
-    const double from_head = per_class(grip_from_head_m_, d.class_id, 0.0);
-    if (g.target && from_head > 0) {
-      at.rotated.center = point_from_head(d, from_head * px_per_m_at(*g.target, K, *T));
-      g = part_grasp(at, i, K, *T, z, grasp_);
-    }
     if (g.failure == PartGrasp::Failure::NoOrientation && log_.first("no orientation " + d.label))
       ctx.log(LogLevel::Info, "a '" + d.label + "' without an orientation (no lines in its box): not picked");
     if (g.failure == PartGrasp::Failure::TooWide && log_.first("wide " + d.label))
@@ -178,36 +172,52 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
                                                               : "its ray misses the surface");
       continue;
     }
-    // The picking point first; where its jaws are blocked or reach out of keep_in, the nearest place
-    // along the axis where they are clear (grip_slide_m).
-    std::vector<double> shifts{0.0};
-    const double ppm = slide_m_ > 0 ? px_per_m_at(*g.target, K, *T) : 0.0;
-    if (ppm > 0)
-      shifts = grip_shifts_px(at, slide_m_ * ppm, slide_step_m_ * ppm, jaws_.length * ppm,
-                              per_class(head_clearance_m_, d.class_id, 0.0) * ppm, from_head > 0);
-    bool jaws = false, inside = true;
-    double slid = 0;
-    for (const double s : shifts) {
-      std::optional<GraspTarget> here = g.target;
-      cv::Point2f c = at.rotated.center;
-      if (s != 0) {
-        const double a = d.rotated.angle * M_PI / 180.0;
-        Detection moved = at;
-        moved.rotated.center += cv::Point2f(static_cast<float>(s * std::cos(a)), static_cast<float>(s * std::sin(a)));
-        c = moved.rotated.center;
-        here = part_grasp(moved, i, K, *T, z, grasp_).target;
-        if (!here) continue;
-      }
-      const bool blocked_here = jaws_.opening > 0 && jaws_blocked(dets, i, c, *here, K, *T, jaws_);
-      const bool inside_here = keep_in_.empty() || jaws_inside(*here, keep_in_, jaws_);
-      if (s == 0 || (!blocked_here && inside_here)) {  // else the first place's grasp and flags stay
-        jaws = blocked_here;
-        inside = inside_here;
-        g.target = std::move(here);
-        slid = s;
-      }
-      if (!jaws && inside) break;
+    // Where the grasp goes, in order: grip_from_head_m back from the head end (where set), then the
+    // picking point; around each, where its jaws are blocked or reach out of keep_in, the nearest
+    // place along the axis where they are clear (grip_slide_m). The first place clear is taken, else
+    // the first place with its flags.
+    const double ppm = px_per_m_at(*g.target, K, *T);
+    const double from_head = per_class(grip_from_head_m_, d.class_id, 0.0);
+    std::vector<std::pair<Detection, bool>> bases;  // (the detection at that place, held by its middle)
+    if (from_head > 0 && ppm > 0) {
+      bases.emplace_back(d, true);
+      bases.back().first.rotated.center = point_from_head(d, from_head * ppm);
     }
+    bases.emplace_back(d, false);
+    const double a = d.rotated.angle * M_PI / 180.0;
+    const cv::Point2f along(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)));
+    std::optional<GraspTarget> first;
+    bool jaws = false, inside = true, found = false, slid = false;  // slid: not at the first place
+    for (const auto& [base, middle] : bases) {
+      const std::vector<double> shifts =
+          slide_m_ > 0 && ppm > 0 ? grip_shifts_px(base, slide_m_ * ppm, slide_step_m_ * ppm, jaws_.length * ppm,
+                                                   per_class(head_clearance_m_, d.class_id, 0.0) * ppm, middle)
+                                  : std::vector<double>{0.0};
+      for (const double s : shifts) {
+        Detection moved = base;
+        moved.rotated.center += static_cast<float>(s) * along;
+        std::optional<GraspTarget> here = part_grasp(moved, i, K, *T, z, grasp_).target;
+        if (!here) continue;
+        const bool blocked_here = jaws_.opening > 0 && jaws_blocked(dets, i, moved.rotated.center, *here, K, *T, jaws_);
+        const bool inside_here = keep_in_.empty() || jaws_inside(*here, keep_in_, jaws_);
+        if (!first || (!blocked_here && inside_here)) {
+          jaws = blocked_here;
+          inside = inside_here;
+          slid = &base != &bases.front().first || s != 0;
+          first = std::move(here);
+        }
+        if (!blocked_here && inside_here) {
+          found = true;
+          break;
+        }
+      }
+      if (found) break;
+    }
+    if (!first) {
+      note(i, d, "its ray misses the surface");
+      continue;
+    }
+    g.target = std::move(first);
     blocked += jaws;
     if (jaws && skip_blocked_) {
       note(i, d, "another part in the jaws' sweep");
@@ -218,8 +228,8 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
       note(i, d, "jaws outside keep_in");
       continue;
     }
-    if (slid != 0) ++slides;
-    note(i, d, jaws ? "target, jaws blocked" : slid != 0 ? "target, slid along its axis" : "target");
+    if (slid) ++slides;
+    note(i, d, jaws ? "target, jaws blocked" : slid ? "target, slid along its axis" : "target");
     ranked.push_back(
         {std::move(*g.target), std::isfinite(z) && z > 0 ? z : std::numeric_limits<double>::infinity(), jaws});
   }
@@ -230,7 +240,13 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
     return a.distance != b.distance ? a.distance < b.distance : a.target.score > b.target.score;
   });
   for (auto& r : ranked) out.targets.push_back(std::move(r.target));
-  if (!dets.items.empty()) ctx.log(LogLevel::Debug, std::to_string(dets.items.size()) + " detections: " + why);
+  if (!dets.items.empty()) {
+    const Eigen::Vector3d cam = T->translation(), look = T->linear().col(2);
+    char at[96];
+    std::snprintf(at, sizeof at, " (camera at %.3f %.3f %.3f, looking %.2f %.2f %.2f)", cam.x(), cam.y(), cam.z(), look.x(),
+                  look.y(), look.z());
+    ctx.log(LogLevel::Debug, std::to_string(dets.items.size()) + " detections: " + why + at);
+  }
   ctx.record("grasp_targets", static_cast<double>(out.targets.size()));
   if (jaws_.opening > 0) ctx.record("grasp_targets_blocked", blocked);
   if (!keep_in_.empty()) ctx.record("grasp_targets_outside", outside);

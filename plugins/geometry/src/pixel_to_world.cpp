@@ -168,9 +168,18 @@ std::optional<GraspTarget> top_grasp(const std::string& id, const Eigen::Vector3
 
 namespace {
 
-// A detection's extent in the image: its rotated rect where orientation gave one, else its box.
+// A detection's extent in the image: where orientation gave an axis, its box's chord along it
+// (the rotated rect is centred on the picking point, which a screw has on its thread, off its
+// middle) as long and as wide as the rotated rect; else its box.
 cv::RotatedRect extent(const Detection& d) {
-  if (d.rotated.size.width > 0 && d.rotated.size.height > 0) return d.rotated;
+  if (d.rotated.size.width > 0 && d.rotated.size.height > 0) {
+    const double a = d.rotated.angle * M_PI / 180.0;
+    const cv::Point2d u(std::cos(a), std::sin(a));
+    const auto [lo, hi] = box_chord(d.box, cv::Point2d(d.rotated.center), u);
+    if (!(d.box.area() > 0) || !(hi > lo)) return d.rotated;
+    return {cv::Point2f(cv::Point2d(d.rotated.center) + 0.5 * (lo + hi) * u),
+            cv::Size2f(static_cast<float>(hi - lo), d.rotated.size.height), d.rotated.angle};
+  }
   return {cv::Point2f(static_cast<float>(d.box.x + d.box.width / 2), static_cast<float>(d.box.y + d.box.height / 2)),
           cv::Size2f(static_cast<float>(d.box.width), static_cast<float>(d.box.height)), 0.f};
 }

@@ -276,6 +276,30 @@ TEST(GripSlide, ShiftsKeepThePadsOnThePartAndOffItsHead) {
   EXPECT_EQ(geo::grip_shifts_px(d, 0, 5, 24, 10), std::vector<double>{0});
 }
 
+// Another part's extent is its box's chord along its axis, not a rect centred on its picking point:
+// a screw lying in line ahead of this one (its tail end 30 mm from this one's picking point, 20 mm to
+// the side, its picking point 15 mm in from that end) is clear of the jaws (12 mm along the axis),
+// though a 68 mm rect on its picking point would reach back to 11 mm.
+TEST(GripSlide, AnotherPartsExtentIsItsBoxChord) {
+  const auto K = wrist(false);
+  const Eigen::Vector3d p(0.60, -0.25, 0.014), x(1, 0, 0), y(0, 1, 0);
+  gf::Detections dets;
+  dets.items = {screw(K, p, 0.0), screw(K, p + 0.045 * x + 0.02 * y, 0.0)};
+  gf::Detection& b = dets.items[1];
+  const cv::Point2d tail = image_of(K, p + 0.030 * x + 0.02 * y), head = image_of(K, p + 0.098 * x + 0.02 * y);
+  b.box = cv::Rect2d(std::min(tail.x, head.x) - 6, std::min(tail.y, head.y), 12, std::abs(head.y - tail.y));
+  b.rotated.size = cv::Size2f(static_cast<float>(b.box.height), 12.f);
+  gf::GraspTarget t;
+  t.pose.translation() = p;
+  t.width = 0.008;
+  geo::JawParams jaws;
+  jaws.opening = 0.018;
+  EXPECT_FALSE(geo::jaws_blocked(dets, 0, t, K, base_T_optical(), jaws));
+  // Pads reaching 35 mm along the axis come down on its tail end.
+  jaws.length = 0.07;
+  EXPECT_TRUE(geo::jaws_blocked(dets, 0, t, K, base_T_optical(), jaws));
+}
+
 // A screw with another lying across its picking point's jaws: without grip_slide_m it is skipped;
 // with it the grasp moves along the screw's axis, away from the other, staying on the shank. The
 // other's own jaws are clear at its picking point: it is a target either way.
@@ -326,7 +350,8 @@ TEST(DetectionsToGrasps, BlockedJawsSlideAlongThePartToWhereTheyAreClear) {
 
 // grip_from_head_m: the grasp a set distance back from the head end of the part's box, wherever the
 // picking point fell (here 15 mm off the screw's centre towards its tail, its head 49 mm ahead of it),
-// for a screw lying either way; a class without a value keeps its picking point.
+// for a screw lying either way; a class without a value keeps its picking point; where the jaws
+// are blocked there, the picking point is tried next.
 TEST(DetectionsToGrasps, GripFromTheHeadEndOfThePartsBox) {
   const auto K = wrist(false);
   const Eigen::Vector3d p(0.60, -0.25, 0.014);
@@ -345,6 +370,20 @@ TEST(DetectionsToGrasps, GripFromTheHeadEndOfThePartsBox) {
     ASSERT_EQ(g_out.at(0).targets.size(), 2u);
     EXPECT_LT((g_out[0].targets[0].pose.translation() - (p + 0.015 * ax)).norm(), 1e-3) << yaw;
     EXPECT_LT((g_out[0].targets[1].pose.translation() - Eigen::Vector3d(p.x(), p.y(), 0.0165)).norm(), 2e-4) << yaw;
+    // A short part 18 mm beside the middle (13 mm long, centred 25 mm headwards of the picking
+    // point) blocks the jaws there but not at the picking point: the screw is taken there.
+    const Eigen::Vector3d perp(-ax.y(), ax.x(), 0), o = p + 0.025 * ax + 0.018 * perp;
+    gf::Detection near = screw(K, o, yaw);
+    near.rotated.size = cv::Size2f(30, 12);
+    const cv::Point2d oc = image_of(K, o);
+    near.box = cv::Rect2d(oc.x - 15, oc.y - 15, 30, 30);
+    prepare(K, {s, near});
+    const auto b = run(false, {"grasps.grip_from_head_m=[0.034]", "grasps.jaw_opening_m=0.018", "grasps.blocked=skip"});
+    ASSERT_TRUE(b.result.ok) << b.result.error;
+    ASSERT_GE(g_out.at(0).targets.size(), 1u);
+    EXPECT_EQ(g_out[0].targets[0].object_id, "screw_0");
+    EXPECT_LT((g_out[0].targets[0].pose.translation() - p).norm(), 1e-3) << yaw;
+    EXPECT_EQ(b.result.report.metrics.count("grasp_targets_slid"), 0u);
   }
 }
 

@@ -405,7 +405,8 @@ HeadTail head_by_shade(const cv::Mat& image, const cv::Rect2d& box, const cv::Ro
   const auto [t0, t1] = box_chord(cv::Rect2d(roi), c, u);
   if (!(t1 > t0)) return r;
   const double end = std::clamp(end_fraction, 0.01, 0.5) * (t1 - t0);
-  const double half_width = std::max(2.0, part.size.height / 2.0);
+  // The central half of the part's width: its across extent can take in a neighbour's edge.
+  const double half_width = std::max(2.0, part.size.height / 4.0);
   double sum[2] = {0, 0};
   int count[2] = {0, 0};
   for (int y = roi.y; y < roi.y + roi.height; ++y) {

@@ -167,7 +167,8 @@ HeadTail head_tail(const cv::Mat& gray, const cv::Rect2d& box, double axis_deg, 
 
 // The head of a part whose ends differ in shade, not in texture (a pen's dark cap, a lighter's metal
 // top): the mean grey of each end of the part, `end_fraction` of the chord of `box` through
-// part.center along part.angle, within part.size.height / 2 of the axis (at least 2 px); the head is
+// part.center along part.angle, within part.size.height / 4 of the axis (the central half of the
+// part's width, at least 2 px either side); the head is
 // the darker end (or the brighter with head_darker false). Unknown when the ends differ by less
 // than `min_difference` grey levels; confidence = the difference / 255. A colour image is taken as
 // BGR.
