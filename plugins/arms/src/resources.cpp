@@ -407,7 +407,10 @@ Contract StationPickResource::describe() {
                   "m of the TCP above the slot at the release: the part hangs below the fingers, so about the distance "
                   "from the picking point to the head's end (a 68 mm screw held at its middle: 34 mm, + 2 mm)")
       .range(0, 0.5);
-  c.param<double>("place_approach_height", 0.08, "m above the release pose; lowered onto the slot vertically").range(0.005, 0.5);
+  c.param<double>("place_approach_height", 0.15,
+                  "m above the release pose; lowered onto the slot vertically (the held part's lower end must pass "
+                  "over the parts standing in the pattern: with 0.08 a held screw knocked one over)")
+      .range(0.005, 0.5);
   c.param<double>("place_yaw_deg", 180.0,
                   "direction (deg about base z) the tool z points at the slots, tilted 90 deg about its closing axis so the "
                   "part hangs vertical; the part's end on the opposite side (-(cos, sin)) goes down")

@@ -64,7 +64,7 @@ struct StationPickConfig {
   int rows = 3, cols = 4;
   int first_slot = 0;                   // slots before it are taken
   double place_height = 0.036;          // m of the TCP above the slot at release
-  double place_approach_height = 0.08;  // m above the release pose, lowered vertically
+  double place_approach_height = 0.15;  // m above the release pose, lowered vertically (clears standing parts)
   double place_yaw = M_PI;              // rad about base z: the tool z at the slots
   double approach_height = 0.12;        // m above the picks (along -approach) and the station release
   double grasp_depth_offset = 0;        // m beyond the target along the approach

@@ -173,7 +173,7 @@ TEST(StationPick, RunsBinToStationToSlotOnTheIdealUr10e) {
   ends = motion_ends(c, st, from);
   expect_near(ends["descend"].translation(), kOnStation, 1e-6, "station grasp");
   const Eigen::Vector3d slot0(0.305, 0.37, 0.02 + 0.036);
-  expect_near(ends["to_slot"].translation(), slot0 + Eigen::Vector3d(0, 0, 0.08), 1e-6, "over slot 0");
+  expect_near(ends["to_slot"].translation(), slot0 + Eigen::Vector3d(0, 0, s.config().place_approach_height), 1e-6, "over slot 0");
   expect_near(ends["lower"].translation(), slot0, 1e-6, "slot 0");
   expect_near(ends["lower"].linear().col(0), -Eigen::Vector3d::UnitZ(), 1e-6, "placed: the part's axis vertical");
   expect_near(ends["lower"].linear().col(2), -Eigen::Vector3d::UnitX(), 1e-6, "placed: the tool along place_yaw");

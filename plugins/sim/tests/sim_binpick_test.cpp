@@ -31,6 +31,9 @@ struct Binpick {
     cfg.place_grasp_offset = 0.015;
     cfg.place_height = 0.05;
     cfg.held_width_tolerance = 0.004;
+    // Two columns: the four screws go into two rows, so the second row's placings pass over the
+    // first's standing screws (with place_approach_height 0.08 the held screw knocked one over).
+    cfg.cols = 2;
     return cfg;
   }
 
@@ -118,7 +121,8 @@ TEST(SimBinpick, ScrewsGoFromTheBinOverTheStationIntoThePatternHeadDown) {
   }
   EXPECT_EQ(put_back, 1);  // screw_0, with screw_5 beside it
   b.c.world->advance(1.0);
-  // Every screw placed, and each still stands in its slot once the later ones went in beside it.
+  // Every screw placed, and each still stands in its slot once the later ones went in beside it
+  // and behind it.
   EXPECT_EQ(placed.size(), 4u);
   for (const auto& [screw, k] : placed) {
     const auto s = b.stand(screw, k);
