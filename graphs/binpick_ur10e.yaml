@@ -5,6 +5,9 @@ description: UR10e + OnRobot RG6 with a wrist camera picks the parts from the bi
 args: {seed: 0, pose_jitter: 0.0, yaw_jitter: 0.0, fps: 5, mode: station}
 include: [binpick_ur10e/cell.yaml, binpick_ur10e/perception.yaml, binpick_ur10e/arm_sim.yaml]
 resources:
+  # The shot poses put the wrist camera (75 mm along the flange's x) over the bin's and the
+  # station's centre, not the flange: from the arm model's shot pose 6 cm of the bin were out of
+  # the picture, and the parts lying there were never picked.
   # Released on the station with the part's axis where it was held (6 mm above the plate: it is set
   # down, not dropped, so it stays where the arm put it).
   # Held 15 mm towards the tail for the pattern, so the head hangs below the tilted RG6's body;
@@ -16,7 +19,8 @@ resources:
   # the part (at least 18 mm): a 40 mm opening came down on a neighbour in most of a full bin.
   # What goes back into the bin is dropped 5 cm above its floor (from 14 cm screws sank into the
   # 1 cm floor and stuck there).
-  pick: {type: station_pick, params: {mode: "${mode}", station_release_height: 0.006, place_grasp_offset: 0.015,
+  pick: {type: station_pick, params: {mode: "${mode}", bin_shot_tcp: [0.525, -0.25, 0.635, 0], station_shot_tcp: [0.525, 0.12, 0.635, 0],
+                                      station_release_height: 0.006, place_grasp_offset: 0.015,
                                       place_height: 0.05, held_width_tolerance: 0.004, station_timeout: 5,
                                       flat_labels: [lighter, marker], tray_origin: [0.55, 0.35, 0.01],
                                       open_width: 0.018, bin_drop_height: 0.06}}

@@ -12,10 +12,10 @@ nodes:
   # the longest line of a screw lying alone there is ~55 % of it (none at 0.7).
   orient:    {type: canny_hough_orientation, params: {object_length_m: 0.068, object_lengths_m: [0.068, 0.087, 0.13],
                                                       length_factor: 0.5, box_margin_px: 4, distance_m: 0.83,
-                                                      colour_edges: true}}
+                                                      colour_edges: true, join_gap_px: 12}}
   # The lighter's metal top and the pen's cap have more edges than their bodies: their head is the
   # busier half (the paper's rule, for screws, the other way).
-  headtail:  {type: head_tail, params: {head_busier: [lighter, marker], colour_edges: true}}
+  headtail:  {type: head_tail, params: {head_darker: [marker], head_brighter: [lighter], colour_edges: true}}
   # Parts: screw (shank 8 mm, head 13 mm), lighter (25 x 13 mm), marker (19 mm); their axes lie
   # 5, 6.5 and 9 mm above the floor, the bin floor at z = 0.01 m in base_link. Widths where the
   # jaws hold them (the screw at its shank): the strategy compares the closed width with them.
@@ -26,6 +26,8 @@ nodes:
   to_grasps: {type: detections_to_grasps, params: {surface_z: 0.01, heights: [0.005, 0.0065, 0.009],
                                                    widths: [0.008, 0.025, 0.019], width_margin: 0, max_width: 0.16,
                                                    jaw_opening_m: 0.018, blocked: skip,
+                                                   grip_from_head_m: [0.034, 0.044, 0.065],
+                                                   grip_slide_m: 0.03, head_clearance_m: [0.008, 0, 0],
                                                    keep_in: [0.42, -0.38, 0.78, -0.12, 0.52, 0.04, 0.68, 0.20]}}
 edges:
   - camera.image -> detector.image
