@@ -9,12 +9,14 @@ nodes:
   # the detector's boxes are about as tight as the parts and cut their long edges. Edges from the
   # colour: the red lighter has the blue bin's grey (83 against 84). Lines of half the length, not
   # eq. 4.2's 0.7: the dark thread breaks a screw's outline on the bin (grey 97 against 84), and
-  # the longest line of a screw lying alone there is ~55 % of it (none at 0.7).
+  # the longest line of a screw lying alone there is ~55 % of it (none at 0.7). Pieces of one line
+  # up to 12 px apart count as one: the outline breaks where the thread starts (51 + 34 px pieces).
   orient:    {type: canny_hough_orientation, params: {object_length_m: 0.068, object_lengths_m: [0.068, 0.087, 0.13],
                                                       length_factor: 0.5, box_margin_px: 4, distance_m: 0.83,
                                                       colour_edges: true, join_gap_px: 12}}
-  # The lighter's metal top and the pen's cap have more edges than their bodies: their head is the
-  # busier half (the paper's rule, for screws, the other way).
+  # The paper's rule (the half with more lines is the thread) is for screws; the pen's head is its
+  # dark cap, the lighter's its metal top on the red body: told by shade (with head_busier, the
+  # busier half, the pen's head was right about 7 times in 10).
   headtail:  {type: head_tail, params: {head_darker: [marker], head_brighter: [lighter], colour_edges: true}}
   # Parts: screw (shank 8 mm, head 13 mm), lighter (25 x 13 mm), marker (19 mm); their axes lie
   # 5, 6.5 and 9 mm above the floor, the bin floor at z = 0.01 m in base_link. Widths where the
@@ -22,7 +24,10 @@ nodes:
   # Parts with another part under or between the jaws (opened 1 cm wider than the part, at least
   # 18 mm: the strategy's open_width) are not picked, nor parts
   # whose jaws would reach over the bin's walls (keep_in: the bin's inner floor, the station plate;
-  # a jaw that came down on the wall stalled the arm).
+  # a jaw that came down on the wall stalled the arm). Each part is held at its middle, from its
+  # head end (on the station a screw's lines' centre jumped by up to 12 mm between frames, and it
+  # went into its socket that much too high or low); where the jaws are blocked there, at its
+  # picking point, or up to 3 cm along it either way (the pads 8 mm off a screw's head).
   to_grasps: {type: detections_to_grasps, params: {surface_z: 0.01, heights: [0.005, 0.0065, 0.009],
                                                    widths: [0.008, 0.025, 0.019], width_margin: 0, max_width: 0.16,
                                                    jaw_opening_m: 0.018, blocked: skip,
