@@ -205,6 +205,7 @@ class PlainChain {
     orient_.hough.theta_deg = p.get<double>("hough_theta_deg");
     orient_.hough.max_line_gap_px = p.get<double>("max_line_gap_px");
     orient_.hough.refine = p.get<bool>("refine");
+    orient_.hough.join_gap_px = p.get<double>("join_gap_px");
     orient_.outlier_deg = p.get<double>("outlier_deg");
     orient_.picking = p.get<std::string>("picking_point") == "box_centre" ? ori::PickingPoint::BoxCentre : ori::PickingPoint::Lines;
     length_m_ = p.get<double>("object_length_m"), factor_ = p.get<double>("length_factor");
@@ -218,6 +219,9 @@ class PlainChain {
     head_.hough.min_length_px = h.get<double>("min_line_length_px");
     head_.hough.max_line_gap_px = h.get<double>("max_line_gap_px");
     head_busier_ = h.get<std::vector<std::string>>("head_busier");
+    head_darker_ = h.get<std::vector<std::string>>("head_darker");
+    head_brighter_ = h.get<std::vector<std::string>>("head_brighter");
+    shade_end_ = h.get<double>("shade_end_fraction"), shade_min_ = h.get<double>("shade_min_difference");
     const gf::Params& t = node_of(g, "to_grasps").params;
     target_frame_ = t.get<std::string>("target_frame"), camera_frame_ = t.get<std::string>("camera_frame");
     grasp_.surface_z = t.get<double>("surface_z");
@@ -225,9 +229,12 @@ class PlainChain {
     grasp_.default_height = t.get<double>("default_height"), grasp_.default_width = t.get<double>("default_width");
     grasp_.width_margin = t.get<double>("width_margin"), grasp_.max_width = t.get<double>("max_width");
     min_score_ = t.get<double>("min_score");
-    jaws_.opening = t.get<double>("jaw_opening_m"), jaws_.margin = t.get<double>("jaw_margin_m");
-    jaws_.length = t.get<double>("jaw_length_m"), jaws_.thickness = t.get<double>("jaw_thickness_m");
-    skip_blocked_ = t.get<std::string>("blocked") == "skip", keep_in_ = t.get<std::vector<double>>("keep_in");
+    grip_.jaws.opening = t.get<double>("jaw_opening_m"), grip_.jaws.margin = t.get<double>("jaw_margin_m");
+    grip_.jaws.length = t.get<double>("jaw_length_m"), grip_.jaws.thickness = t.get<double>("jaw_thickness_m");
+    skip_blocked_ = t.get<std::string>("blocked") == "skip", grip_.keep_in = t.get<std::vector<double>>("keep_in");
+    grip_.from_head = t.get<std::vector<double>>("grip_from_head_m");
+    grip_.head_clearance = t.get<std::vector<double>>("head_clearance_m");
+    grip_.slide = t.get<double>("grip_slide_m"), grip_.slide_step = t.get<double>("grip_slide_step_m");
   }
 
 
@@ -269,12 +276,16 @@ class PlainChain {
     // head_tail
     {
       const cv::Mat src = ori::edge_source(img, head_.canny);
+      const cv::Mat grey = head_darker_.empty() && head_brighter_.empty() ? cv::Mat() : ori::gray_of(img);
+      auto listed = [](const std::vector<std::string>& v, const std::string& l) { return std::find(v.begin(), v.end(), l) != v.end(); };
       for (auto& d : dets.items) {
         if (!(d.rotated.size.width > 0 && d.rotated.size.height > 0)) continue;
-        const ori::HeadTail h = ori::head_tail(src, ori::search_box(d), d.rotated.angle, head_);
+        const bool darker = listed(head_darker_, d.label), by_shade = darker || listed(head_brighter_, d.label);
+        const ori::HeadTail h = by_shade ? ori::head_by_shade(grey, ori::search_box(d), d.rotated, darker, shade_end_, shade_min_)
+                                         : ori::head_tail(src, ori::search_box(d), d.rotated.angle, head_);
         if (!h.known) continue;
         ++out.heads;
-        const bool busier = std::find(head_busier_.begin(), head_busier_.end(), d.label) != head_busier_.end();
+        const bool busier = !by_shade && listed(head_busier_, d.label);
         d.rotated.angle = float(busier ? ori::wrap_dir_deg(h.head_deg + 180) : h.head_deg);
       }
     }
@@ -285,13 +296,12 @@ class PlainChain {
     targets.frame_id = target_frame_;
     for (std::size_t i = 0; T && i < dets.items.size(); ++i) {
       if (dets.items[i].score < min_score_) continue;
-      auto g = gf::geometry::part_grasp(dets.items[i], i, cam, *T, std::numeric_limits<double>::quiet_NaN(), grasp_);
-      if (!g.target) continue;
+      auto c = gf::geometry::choose_grip(dets, i, cam, *T, std::numeric_limits<double>::quiet_NaN(), grasp_, grip_);
+      if (!c.grasp.target) continue;
       // The jaws' sweep: skipped (blocked: skip) or last; over a keep_in area's edge: skipped.
-      const bool blocked = jaws_.opening > 0 && gf::geometry::jaws_blocked(dets, i, *g.target, cam, *T, jaws_);
-      if (blocked && skip_blocked_) continue;
-      if (!keep_in_.empty() && !gf::geometry::jaws_inside(*g.target, keep_in_, jaws_)) continue;
-      (blocked ? blocked_last : targets).targets.push_back(std::move(*g.target));
+      if (c.blocked && skip_blocked_) continue;
+      if (!c.inside) continue;
+      (c.blocked ? blocked_last : targets).targets.push_back(std::move(*c.grasp.target));
     }
     auto by_score = [](const gf::GraspTarget& a, const gf::GraspTarget& b) { return a.score > b.score; };
     std::stable_sort(targets.targets.begin(), targets.targets.end(), by_score);
@@ -307,10 +317,11 @@ class PlainChain {
   std::unique_ptr<gf::yolo::Detector> detector_;
   ori::OrientationParams orient_;
   double length_m_ = 0, factor_ = 0.7, pixel_size_ = 0, distance_m_ = 0.5, fixed_min_px_ = 0, margin_px_ = 0;
-  std::vector<double> lengths_m_, keep_in_;
+  std::vector<double> lengths_m_;
   ori::HeadTailParams head_;
-  std::vector<std::string> head_busier_;
-  gf::geometry::JawParams jaws_;
+  std::vector<std::string> head_busier_, head_darker_, head_brighter_;
+  double shade_end_ = 0.15, shade_min_ = 8;
+  gf::geometry::GripParams grip_;
   bool skip_blocked_ = false;
   std::string target_frame_, camera_frame_;
   gf::geometry::PartGraspParams grasp_;

@@ -99,23 +99,23 @@ void DetectionsToGrasps::start(NodeContext& ctx) {
   grasp_.width_margin = p.get<double>("width_margin");
   grasp_.max_width = p.get<double>("max_width");
   min_score_ = p.get<double>("min_score");
-  jaws_.opening = p.get<double>("jaw_opening_m");
-  jaws_.margin = p.get<double>("jaw_margin_m");
+  grip_.jaws.opening = p.get<double>("jaw_opening_m");
+  grip_.jaws.margin = p.get<double>("jaw_margin_m");
   skip_blocked_ = p.get<std::string>("blocked") == "skip";
-  keep_in_ = p.get<std::vector<double>>("keep_in");
-  for (std::size_t k = 0; k + 3 < keep_in_.size(); k += 4)
-    if (!(keep_in_[k] < keep_in_[k + 2] && keep_in_[k + 1] < keep_in_[k + 3]))
+  grip_.keep_in = p.get<std::vector<double>>("keep_in");
+  for (std::size_t k = 0; k + 3 < grip_.keep_in.size(); k += 4)
+    if (!(grip_.keep_in[k] < grip_.keep_in[k + 2] && grip_.keep_in[k + 1] < grip_.keep_in[k + 3]))
       throw std::invalid_argument("parameter 'keep_in': area " + std::to_string(k / 4) + " needs x_min < x_max and y_min < y_max");
-  if (!keep_in_.empty() && !(jaws_.opening > 0))
+  if (!grip_.keep_in.empty() && !(grip_.jaws.opening > 0))
     throw std::invalid_argument("parameter 'keep_in' needs 'jaw_opening_m' (the jaws' sweep it checks)");
-  slide_m_ = p.get<double>("grip_slide_m");
-  slide_step_m_ = p.get<double>("grip_slide_step_m");
-  head_clearance_m_ = p.get<std::vector<double>>("head_clearance_m");
-  grip_from_head_m_ = p.get<std::vector<double>>("grip_from_head_m");
-  if (slide_m_ > 0 && !(jaws_.opening > 0))
+  grip_.slide = p.get<double>("grip_slide_m");
+  grip_.slide_step = p.get<double>("grip_slide_step_m");
+  grip_.head_clearance = p.get<std::vector<double>>("head_clearance_m");
+  grip_.from_head = p.get<std::vector<double>>("grip_from_head_m");
+  if (grip_.slide > 0 && !(grip_.jaws.opening > 0))
     throw std::invalid_argument("parameter 'grip_slide_m' needs 'jaw_opening_m' (the jaws' sweep it clears)");
-  jaws_.length = p.get<double>("jaw_length_m");
-  jaws_.thickness = p.get<double>("jaw_thickness_m");
+  grip_.jaws.length = p.get<double>("jaw_length_m");
+  grip_.jaws.thickness = p.get<double>("jaw_thickness_m");
 }
 
 void DetectionsToGrasps::process(NodeContext& ctx) {
@@ -161,7 +161,8 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
       continue;
     }
     const double z = depth ? (*depth)[i] : std::numeric_limits<double>::quiet_NaN();
-    PartGrasp g = part_grasp(d, i, K, *T, z, grasp_);
+    const GripChoice c = choose_grip(dets, i, K, *T, z, grasp_, grip_);
+    const PartGrasp& g = c.grasp;
     if (g.failure == PartGrasp::Failure::NoOrientation && log_.first("no orientation " + d.label))
       ctx.log(LogLevel::Info, "a '" + d.label + "' without an orientation (no lines in its box): not picked");
     if (g.failure == PartGrasp::Failure::TooWide && log_.first("wide " + d.label))
@@ -172,52 +173,7 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
                                                               : "its ray misses the surface");
       continue;
     }
-    // Where the grasp goes, in order: grip_from_head_m back from the head end (where set), then the
-    // picking point; around each, where its jaws are blocked or reach out of keep_in, the nearest
-    // place along the axis where they are clear (grip_slide_m). The first place clear is taken, else
-    // the first place with its flags.
-    const double ppm = px_per_m_at(*g.target, K, *T);
-    const double from_head = per_class(grip_from_head_m_, d.class_id, 0.0);
-    std::vector<std::pair<Detection, bool>> bases;  // (the detection at that place, held by its middle)
-    if (from_head > 0 && ppm > 0) {
-      bases.emplace_back(d, true);
-      bases.back().first.rotated.center = point_from_head(d, from_head * ppm);
-    }
-    bases.emplace_back(d, false);
-    const double a = d.rotated.angle * M_PI / 180.0;
-    const cv::Point2f along(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)));
-    std::optional<GraspTarget> first;
-    bool jaws = false, inside = true, found = false, slid = false;  // slid: not at the first place
-    for (const auto& [base, middle] : bases) {
-      const std::vector<double> shifts =
-          slide_m_ > 0 && ppm > 0 ? grip_shifts_px(base, slide_m_ * ppm, slide_step_m_ * ppm, jaws_.length * ppm,
-                                                   per_class(head_clearance_m_, d.class_id, 0.0) * ppm, middle)
-                                  : std::vector<double>{0.0};
-      for (const double s : shifts) {
-        Detection moved = base;
-        moved.rotated.center += static_cast<float>(s) * along;
-        std::optional<GraspTarget> here = part_grasp(moved, i, K, *T, z, grasp_).target;
-        if (!here) continue;
-        const bool blocked_here = jaws_.opening > 0 && jaws_blocked(dets, i, moved.rotated.center, *here, K, *T, jaws_);
-        const bool inside_here = keep_in_.empty() || jaws_inside(*here, keep_in_, jaws_);
-        if (!first || (!blocked_here && inside_here)) {
-          jaws = blocked_here;
-          inside = inside_here;
-          slid = &base != &bases.front().first || s != 0;
-          first = std::move(here);
-        }
-        if (!blocked_here && inside_here) {
-          found = true;
-          break;
-        }
-      }
-      if (found) break;
-    }
-    if (!first) {
-      note(i, d, "its ray misses the surface");
-      continue;
-    }
-    g.target = std::move(first);
+    const bool jaws = c.blocked, inside = c.inside, slid = c.slid;
     blocked += jaws;
     if (jaws && skip_blocked_) {
       note(i, d, "another part in the jaws' sweep");
@@ -230,8 +186,7 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
     }
     if (slid) ++slides;
     note(i, d, jaws ? "target, jaws blocked" : slid ? "target, slid along its axis" : "target");
-    ranked.push_back(
-        {std::move(*g.target), std::isfinite(z) && z > 0 ? z : std::numeric_limits<double>::infinity(), jaws});
+    ranked.push_back({*g.target, std::isfinite(z) && z > 0 ? z : std::numeric_limits<double>::infinity(), jaws});
   }
   // Clear jaws first (jaw_opening_m), then the nearest (the top of a pile, [UR10e-binpick] §6's
   // two-shot run), then the best score.
@@ -248,9 +203,9 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
     ctx.log(LogLevel::Debug, std::to_string(dets.items.size()) + " detections: " + why + at);
   }
   ctx.record("grasp_targets", static_cast<double>(out.targets.size()));
-  if (jaws_.opening > 0) ctx.record("grasp_targets_blocked", blocked);
-  if (!keep_in_.empty()) ctx.record("grasp_targets_outside", outside);
-  if (slide_m_ > 0) ctx.record("grasp_targets_slid", slides);
+  if (grip_.jaws.opening > 0) ctx.record("grasp_targets_blocked", blocked);
+  if (!grip_.keep_in.empty()) ctx.record("grasp_targets_outside", outside);
+  if (grip_.slide > 0) ctx.record("grasp_targets_slid", slides);
   ctx.emit("targets", std::move(out));
 }
 

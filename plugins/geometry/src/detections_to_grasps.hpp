@@ -22,11 +22,8 @@ class DetectionsToGrasps : public Node {
   std::string target_frame_, camera_frame_;
   PartGraspParams grasp_;
   double min_score_ = 0;
-  JawParams jaws_;
   bool skip_blocked_ = false;
-  std::vector<double> keep_in_;
-  double slide_m_ = 0, slide_step_m_ = 0.004;
-  std::vector<double> head_clearance_m_, grip_from_head_m_;
+  GripParams grip_;  // the jaws, keep_in and the grip's place along the part
   OnceLog log_;
 };
 

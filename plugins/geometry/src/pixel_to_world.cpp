@@ -262,4 +262,52 @@ bool jaws_inside(const GraspTarget& t, const std::vector<double>& areas, const J
   return false;
 }
 
+GripChoice choose_grip(const Detections& dets, std::size_t i, const CameraModel& K, const Eigen::Isometry3d& T,
+                       double depth, const PartGraspParams& grasp, const GripParams& grip) {
+  const Detection& d = dets.items[i];
+  GripChoice out;
+  out.grasp = part_grasp(d, i, K, T, depth, grasp);
+  if (!out.grasp.target) return out;
+  const double ppm = px_per_m_at(*out.grasp.target, K, T);
+  const double from_head = per_class(grip.from_head, d.class_id, 0.0);
+  std::vector<std::pair<Detection, bool>> bases;  // (the detection at that place, held by its middle)
+  if (from_head > 0 && ppm > 0) {
+    bases.emplace_back(d, true);
+    bases.back().first.rotated.center = point_from_head(d, from_head * ppm);
+  }
+  bases.emplace_back(d, false);
+  const double a = d.rotated.angle * M_PI / 180.0;
+  const cv::Point2f along(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)));
+  std::optional<GraspTarget> first;
+  for (std::size_t b = 0; b < bases.size(); ++b) {
+    const auto& [base, middle] = bases[b];
+    const std::vector<double> shifts =
+        grip.slide > 0 && ppm > 0 ? grip_shifts_px(base, grip.slide * ppm, grip.slide_step * ppm, grip.jaws.length * ppm,
+                                                   per_class(grip.head_clearance, d.class_id, 0.0) * ppm, middle)
+                                  : std::vector<double>{0.0};
+    for (const double s : shifts) {
+      Detection moved = base;
+      moved.rotated.center += static_cast<float>(s) * along;
+      std::optional<GraspTarget> here = part_grasp(moved, i, K, T, depth, grasp).target;
+      if (!here) continue;
+      const bool blocked = grip.jaws.opening > 0 && jaws_blocked(dets, i, moved.rotated.center, *here, K, T, grip.jaws);
+      const bool inside = grip.keep_in.empty() || jaws_inside(*here, grip.keep_in, grip.jaws);
+      const bool clear = !blocked && inside;
+      if (!first || clear) {
+        out.blocked = blocked;
+        out.inside = inside;
+        out.slid = b > 0 || s != 0;
+        first = std::move(here);
+      }
+      if (clear) {
+        out.grasp.target = std::move(first);
+        return out;
+      }
+    }
+  }
+  if (!first) out.grasp.failure = PartGrasp::Failure::NoPoint;
+  out.grasp.target = std::move(first);
+  return out;
+}
+
 }  // namespace graspflow::geometry

@@ -112,6 +112,27 @@ cv::Point2f point_from_head(const Detection& d, double from_head_px);
 // y_max each).
 bool jaws_inside(const GraspTarget& t, const std::vector<double>& areas, const JawParams& jaws);
 
+// Where detections_to_grasps closes the jaws on part i (shared with the binpick bench's plain loop):
+// the places tried, in order, are `from_head` (per class) back from its head end (point_from_head)
+// where set, then its picking point; around each, where the jaws are blocked (jaws.opening > 0) or
+// reach out of keep_in, up to `slide` along the axis each way (grip_shifts_px; the pads
+// head_clearance off the head, off both ends around the middle). The first place clear is taken,
+// else the first place with its flags.
+struct GripParams {
+  JawParams jaws;                              // opening 0: the sweep is not checked
+  std::vector<double> keep_in;                 // areas x_min, y_min, x_max, y_max; empty: anywhere
+  std::vector<double> from_head, head_clearance;  // per class id, m; missing: 0
+  double slide = 0, slide_step = 0.004;        // m
+};
+struct GripChoice {
+  PartGrasp grasp;       // its target empty: grasp.failure says why
+  bool blocked = false;  // another detection in the jaws' sweep
+  bool inside = true;    // the sweep within keep_in
+  bool slid = false;     // not at the first place tried
+};
+GripChoice choose_grip(const Detections& dets, std::size_t i, const CameraModel& K, const Eigen::Isometry3d& target_T_camera,
+                       double depth, const PartGraspParams& grasp, const GripParams& grip);
+
 // Log lines said once each: the same warning every frame would drown the log.
 class OnceLog {
  public:
