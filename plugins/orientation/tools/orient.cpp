@@ -23,8 +23,9 @@ int main(int argc, char** argv) {
   CLI::App app{"graspflow orient: angle, picking point and head of the object in each box of a folder of images "
                "([UR10e-binpick] §3.6, §3.7), written as oriented label files"};
   std::string images, boxes, out, names_file;
-  double focal_px = 0, distance_m = 0.5, outlier_deg = 10;
-  std::vector<std::string> lengths;
+  double focal_px = 0, distance_m = 0.5, outlier_deg = 10, factor = 0.7, margin_px = 0, join_gap_px = 0;
+  bool colour_edges = false;
+  std::vector<std::string> lengths, head_darker, head_brighter, head_busier;
   app.add_option("--images", images, "Folder of images")->required();
   app.add_option("--boxes", boxes, "Folder of label files with the boxes (NAME.txt / NAME.obb.txt; default: --images)");
   app.add_option("--out", out, "Folder for NAME.obb.txt")->required();
@@ -34,6 +35,14 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--names", names_file, "Class names (default: IMAGES/classes.txt)");
   app.add_option("--outlier-deg", outlier_deg, "Lines further than this from the dominant direction are dropped")->capture_default_str();
+  // The rest as canny_hough_orientation's and head_tail's parameters of the same names (their README).
+  app.add_option("--length-factor", factor, "Eq. 4.2's share of the expected length")->capture_default_str()->check(CLI::Range(0.05, 1.0));
+  app.add_option("--box-margin-px", margin_px, "px added on each side of a box")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--join-gap-px", join_gap_px, "collinear pieces up to this far apart are one line (0: off)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_flag("--colour-edges", colour_edges, "edges from the colour channel with the strongest gradient, not the grey");
+  app.add_option("--head-darker", head_darker, "classes whose head is the darker end");
+  app.add_option("--head-brighter", head_brighter, "classes whose head is the brighter end");
+  app.add_option("--head-busier", head_busier, "classes whose head is the half with more lines");
   CLI11_PARSE(app, argc, argv);
   try {
     if (boxes.empty()) boxes = images;
@@ -54,6 +63,10 @@ int main(int argc, char** argv) {
       if (image.empty()) throw std::runtime_error(f + ": does not decode as an image");
       cv::Mat gray;
       cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+      const cv::Mat& edges_from = colour_edges ? image : gray;
+      auto listed = [&](const std::vector<std::string>& v, int cls) {
+        return cls >= 0 && std::size_t(cls) < names.size() && std::find(v.begin(), v.end(), names[std::size_t(cls)]) != v.end();
+      };
       const auto in = gl::read_labels((fs::path(boxes) / fs::path(f).filename()).string(), image.size());
       std::vector<gl::Box> result;
       for (const auto& b : in.boxes) {
@@ -64,12 +77,22 @@ int main(int argc, char** argv) {
                                    "' has no --length");
         go::OrientationParams p;
         p.outlier_deg = outlier_deg;
-        p.hough.min_length_px = go::min_line_length_px_from_focal(len->second, focal_px, distance_m);
+        p.canny.colour = colour_edges;
+        p.hough.join_gap_px = join_gap_px;
+        p.hough.min_length_px = go::min_line_length_px_from_focal(len->second, focal_px, distance_m, factor);
         const cv::Rect2d box = gl::enclosing_box(b, image.size());
-        const go::Orientation o = go::estimate_orientation(gray, box, p);
+        const cv::Rect2d grown = cv::Rect2d(box.x - margin_px, box.y - margin_px, box.width + 2 * margin_px,
+                                            box.height + 2 * margin_px) & cv::Rect2d(0, 0, image.cols, image.rows);
+        const go::Orientation o = go::estimate_orientation(edges_from, grown, p);
         if (!o.found) continue;  // no line: nothing to say about this object's angle
         ++found;
-        const go::HeadTail ht = go::head_tail(gray, box, o.axis.angle_deg, go::HeadTailParams{});
+        const bool darker = listed(head_darker, b.cls), by_shade = darker || listed(head_brighter, b.cls);
+        const cv::RotatedRect part(cv::Point2f(o.axis.picking_point), cv::Size2f(float(o.axis.along_px), float(o.axis.across_px)),
+                                   float(o.axis.angle_deg));
+        go::HeadTailParams hp;
+        hp.canny.colour = colour_edges;
+        go::HeadTail ht = by_shade ? go::head_by_shade(gray, box, part, darker) : go::head_tail(edges_from, box, o.axis.angle_deg, hp);
+        if (ht.known && !by_shade && listed(head_busier, b.cls)) ht.head_deg = go::wrap_dir_deg(ht.head_deg + 180);
         heads += ht.known;
         result.push_back({b.cls, o.axis.picking_point.x, o.axis.picking_point.y, std::max(o.axis.along_px, 1.0),
                           std::max(o.axis.across_px, 1.0), ht.known ? ht.head_deg : o.axis.angle_deg, b.score});
