@@ -22,15 +22,16 @@ nodes:
   # 5, 6.5 and 9 mm above the floor, the bin floor at z = 0.01 m in base_link. Widths where the
   # jaws hold them (the screw at its shank): the strategy compares the closed width with them.
   # Parts with another part under or between the jaws (opened 1 cm wider than the part, at least
-  # 18 mm: the strategy's open_width) are not picked, nor parts
-  # whose jaws would reach over the bin's walls (keep_in: the bin's inner floor, the station plate;
-  # a jaw that came down on the wall stalled the arm). Each part is held at its middle, from its
+  # 18 mm: the strategy's open_width) come after those with clear jaws (blocked: last; with skip
+  # they were never picked: 136 of 160 placed right over the 20 seeded bins, against 140). Parts
+  # whose jaws would reach over the bin's walls get no target (keep_in: the bin's inner floor, the
+  # station plate; a jaw that came down on the wall stalled the arm). Each part is held at its middle, from its
   # head end (on the station a screw's lines' centre jumped by up to 12 mm between frames, and it
   # went into its socket that much too high or low); where the jaws are blocked there, at its
   # picking point, or up to 3 cm along it either way (the pads 8 mm off a screw's head).
   to_grasps: {type: detections_to_grasps, params: {surface_z: 0.01, heights: [0.005, 0.0065, 0.009],
                                                    widths: [0.008, 0.025, 0.019], width_margin: 0, max_width: 0.16,
-                                                   jaw_opening_m: 0.018, blocked: skip,
+                                                   jaw_opening_m: 0.018, blocked: last,
                                                    grip_from_head_m: [0.034, 0.044, 0.065],
                                                    grip_slide_m: 0.03, head_clearance_m: [0.008, 0, 0],
                                                    keep_in: [0.42, -0.38, 0.78, -0.12, 0.52, 0.04, 0.68, 0.20]}}
