@@ -29,7 +29,9 @@
     <material name="pen_body" rgba="0.95 0.95 0.92 1" specular="0.2"/>
     <material name="pen_cap" rgba="0.05 0.1 0.6 1" specular="0.2"/>
     <material name="bin" rgba="0.2 0.35 0.55 1"/>
-    <material name="station" rgba="0.08 0.08 0.08 1"/>
+    <!-- The intermediate station's plate has the bin's colour: the detector, trained on the bin,
+         took the lighter on a black plate for the pen or a screw in most frames. -->
+    <material name="station" rgba="0.2 0.35 0.55 1"/>
     <material name="pattern" rgba="0.9 0.9 0.88 1"/>
     <material name="hole" rgba="0.02 0.02 0.02 1"/>
     <texture name="table" type="2d" builtin="flat" rgb1="0.6 0.6 0.58" mark="random" random="0.04" markrgb="0.45 0.45 0.43"
