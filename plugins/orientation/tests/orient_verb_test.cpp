@@ -42,6 +42,16 @@ TEST(OrientVerb, WritesEachBoxsAngleHeadAndPickingPoint) {
     EXPECT_LT(std::fabs(std::remainder(got[i].angle_deg - screws[i].head_deg, 360.0)), 2.0) << i << ": " << got[i].angle_deg;
     EXPECT_LT(std::hypot(got[i].cx - screws[i].centre.x, got[i].cy - screws[i].centre.y), 25.0) << i;  // on the shank
   }
+  // The node's settings: with --head-busier (and colour edges, a margin) the head flips; a length
+  // factor outside (0.05, 1] is refused.
+  const std::string base = std::string(ORIENT_TOOL) + " --images '" + (d / "images").string() + "' --out '" +
+                           (d / "out").string() + "' --focal-px 1200 --distance-m 0.5 --length screw=0.05 ";
+  ASSERT_EQ(std::system((base + "--head-busier screw --colour-edges --box-margin-px 4 > /dev/null").c_str()), 0);
+  const auto flipped = gl::read_obb((d / "out" / "a.obb.txt").string());
+  ASSERT_EQ(flipped.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i)
+    EXPECT_LT(std::fabs(std::remainder(flipped[i].angle_deg - screws[i].head_deg - 180, 360.0)), 2.0) << i;
+  EXPECT_NE(std::system((base + "--length-factor 2 > /dev/null 2>&1").c_str()), 0);  // outside (0.05, 1]
   // A class without --length is an error naming it.
   const std::string bad = std::string(ORIENT_TOOL) + " --images '" + (d / "images").string() + "' --out '" + (d / "out").string() +
                           "' --focal-px 1200 --length lighter=0.08 2> /dev/null";
