@@ -10,7 +10,7 @@ nodes:
   # colour: the red lighter has the blue bin's grey (83 against 84). Lines of half the length, not
   # eq. 4.2's 0.7: the dark thread breaks a screw's outline on the bin (grey 97 against 84), and
   # the longest line of a screw lying alone there is ~55 % of it (none at 0.7). Pieces of one line
-  # up to 12 px apart count as one: the outline breaks where the thread starts (51 + 34 px pieces).
+  # up to 12 px apart count as one: the outline breaks where the thread starts (each piece shorter than asked).
   orient:    {type: canny_hough_orientation, params: {object_length_m: 0.068, object_lengths_m: [0.068, 0.087, 0.13],
                                                       length_factor: 0.5, box_margin_px: 4, distance_m: 0.83,
                                                       colour_edges: true, join_gap_px: 12}}

@@ -277,16 +277,13 @@ class PlainChain {
     {
       const cv::Mat src = ori::edge_source(img, head_.canny);
       const cv::Mat grey = head_darker_.empty() && head_brighter_.empty() ? cv::Mat() : ori::gray_of(img);
-      auto listed = [](const std::vector<std::string>& v, const std::string& l) { return std::find(v.begin(), v.end(), l) != v.end(); };
       for (auto& d : dets.items) {
         if (!(d.rotated.size.width > 0 && d.rotated.size.height > 0)) continue;
-        const bool darker = listed(head_darker_, d.label), by_shade = darker || listed(head_brighter_, d.label);
-        const ori::HeadTail h = by_shade ? ori::head_by_shade(grey, ori::search_box(d), d.rotated, darker, shade_end_, shade_min_)
-                                         : ori::head_tail(src, ori::search_box(d), d.rotated.angle, head_);
+        const ori::HeadRule rule = ori::head_rule(d.label, head_darker_, head_brighter_, head_busier_);
+        const ori::HeadTail h = ori::head_of(src, grey, ori::search_box(d), d.rotated, rule, head_, shade_end_, shade_min_);
         if (!h.known) continue;
         ++out.heads;
-        const bool busier = !by_shade && listed(head_busier_, d.label);
-        d.rotated.angle = float(busier ? ori::wrap_dir_deg(h.head_deg + 180) : h.head_deg);
+        d.rotated.angle = float(h.head_deg);
       }
     }
     lap(2);

@@ -168,14 +168,25 @@ std::optional<GraspTarget> top_grasp(const std::string& id, const Eigen::Vector3
 
 namespace {
 
+// An oriented detection's axis (unit, the way its angle points) and its box's chord [lo, hi] along
+// it through the picking point (the part's extent; lo > hi when there is none).
+struct AxisChord {
+  cv::Point2d u;
+  double lo, hi;
+};
+AxisChord axis_chord(const Detection& d) {
+  const double a = d.rotated.angle * M_PI / 180.0;
+  const cv::Point2d u(std::cos(a), std::sin(a));
+  const auto [lo, hi] = box_chord(d.box, cv::Point2d(d.rotated.center), u);
+  return {u, lo, hi};
+}
+
 // A detection's extent in the image: where orientation gave an axis, its box's chord along it
 // (the rotated rect is centred on the picking point, which a screw has on its thread, off its
 // middle) as long and as wide as the rotated rect; else its box.
 cv::RotatedRect extent(const Detection& d) {
   if (d.rotated.size.width > 0 && d.rotated.size.height > 0) {
-    const double a = d.rotated.angle * M_PI / 180.0;
-    const cv::Point2d u(std::cos(a), std::sin(a));
-    const auto [lo, hi] = box_chord(d.box, cv::Point2d(d.rotated.center), u);
+    const auto [u, lo, hi] = axis_chord(d);
     if (!(d.box.area() > 0) || !(hi > lo)) return d.rotated;
     return {cv::Point2f(cv::Point2d(d.rotated.center) + 0.5 * (lo + hi) * u),
             cv::Size2f(static_cast<float>(hi - lo), d.rotated.size.height), d.rotated.angle};
@@ -219,9 +230,7 @@ double px_per_m_at(const GraspTarget& t, const CameraModel& K, const Eigen::Isom
 
 cv::Point2f point_from_head(const Detection& d, double from_head_px) {
   if (!(d.rotated.size.area() > 0) || !(d.box.area() > 0)) return d.rotated.center;
-  const double a = d.rotated.angle * M_PI / 180.0;
-  const cv::Point2d u(std::cos(a), std::sin(a));
-  const auto [lo, hi] = box_chord(d.box, cv::Point2d(d.rotated.center), u);
+  const auto [u, lo, hi] = axis_chord(d);
   if (!(hi > lo) || !(hi - lo > from_head_px)) return d.rotated.center;
   return cv::Point2f(cv::Point2d(d.rotated.center) + (hi - from_head_px) * u);
 }
@@ -230,9 +239,7 @@ std::vector<double> grip_shifts_px(const Detection& d, double max_px, double ste
                                    double head_clearance_px, bool both_ends) {
   std::vector<double> out{0.0};
   if (!(d.rotated.size.area() > 0) || !(d.box.area() > 0) || !(max_px > 0) || !(step_px > 0)) return out;
-  // The part's extent along its axis: the chord [lo, hi] of its box through the picking point.
-  const double a = d.rotated.angle * M_PI / 180.0;
-  const auto [lo, hi] = box_chord(d.box, cv::Point2d(d.rotated.center), cv::Point2d(std::cos(a), std::sin(a)));
+  const auto [u, lo, hi] = axis_chord(d);  // the part's extent along its axis
   if (!(lo < 0 && hi > 0)) return out;
   // The pads stay on the part, and off the end farther from the picking point (the head).
   double from = lo + pad_px / 2, to = hi - pad_px / 2;
@@ -276,8 +283,7 @@ GripChoice choose_grip(const Detections& dets, std::size_t i, const CameraModel&
     bases.back().first.rotated.center = point_from_head(d, from_head * ppm);
   }
   bases.emplace_back(d, false);
-  const double a = d.rotated.angle * M_PI / 180.0;
-  const cv::Point2f along(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)));
+  const cv::Point2f along(axis_chord(d).u);
   std::optional<GraspTarget> first;
   for (std::size_t b = 0; b < bases.size(); ++b) {
     const auto& [base, middle] = bases[b];

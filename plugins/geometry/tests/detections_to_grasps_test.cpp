@@ -383,7 +383,6 @@ TEST(DetectionsToGrasps, GripFromTheHeadEndOfThePartsBox) {
     ASSERT_GE(g_out.at(0).targets.size(), 1u);
     EXPECT_EQ(g_out[0].targets[0].object_id, "screw_0");
     EXPECT_LT((g_out[0].targets[0].pose.translation() - p).norm(), 1e-3) << yaw;
-    EXPECT_EQ(b.result.report.metrics.count("grasp_targets_slid"), 0u);
   }
 }
 

@@ -2,8 +2,10 @@
 // 8-bit grey, and the box a detection is searched in.
 #pragma once
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -39,10 +41,15 @@ inline cv::Rect2d search_box(const Detection& d) {
 
 // The same grown by `margin_px` on each side and clipped to an image of `size`.
 inline cv::Rect2d search_box(const Detection& d, double margin_px, cv::Size size) {
-  const cv::Rect2d box = search_box(d);
-  if (!(margin_px > 0) || !(box.area() > 0)) return box;
-  return cv::Rect2d(box.x - margin_px, box.y - margin_px, box.width + 2 * margin_px, box.height + 2 * margin_px) &
-         cv::Rect2d(0, 0, size.width, size.height);
+  return grown_box(search_box(d), margin_px, size);
+}
+
+// The head rule of a label: listed in `darker`, `brighter` (by shade) or `busier` (more lines),
+// else §3.7's (fewer lines). Shade comes first.
+inline HeadRule head_rule(const std::string& label, const std::vector<std::string>& darker,
+                          const std::vector<std::string>& brighter, const std::vector<std::string>& busier) {
+  auto in = [&](const std::vector<std::string>& v) { return std::find(v.begin(), v.end(), label) != v.end(); };
+  return in(darker) ? HeadRule::Darker : in(brighter) ? HeadRule::Brighter : in(busier) ? HeadRule::MoreLines : HeadRule::FewerLines;
 }
 
 // The image edges are taken from: its grey, or with CannyParams::colour a bgr8 / rgb8 image

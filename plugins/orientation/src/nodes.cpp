@@ -278,10 +278,9 @@ class HeadTailNode : public gf::Node {
         ctx.record("head_tail_known", 0.0);
         continue;  // no orientation to resolve: canny_hough_orientation already said why
       }
-      const auto listed = [&](const std::vector<std::string>& v) { return std::find(v.begin(), v.end(), d.label) != v.end(); };
-      const bool darker = listed(head_darker_), by_shade = darker || listed(head_brighter_);
-      const ori::HeadTail h = by_shade ? ori::head_by_shade(grey, search_box(d), d.rotated, darker, shade_end_, shade_min_)
-                                       : ori::head_tail(src, search_box(d), d.rotated.angle, params_);
+      const ori::HeadRule rule = ori::head_rule(d.label, head_darker_, head_brighter_, head_busier_);
+      const bool by_shade = rule == ori::HeadRule::Darker || rule == ori::HeadRule::Brighter;
+      const ori::HeadTail h = ori::head_of(src, grey, search_box(d), d.rotated, rule, params_, shade_end_, shade_min_);
       ctx.record("head_tail_known", h.known ? 1.0 : 0.0);
       if (!h.known) {
         ctx.log(gf::LogLevel::Warn, "detection " + std::to_string(i) + " ('" + d.label + "'): head unknown (" +
@@ -289,8 +288,7 @@ class HeadTailNode : public gf::Node {
         continue;
       }
       ctx.record("head_tail_confidence", h.confidence);
-      const bool busier = !by_shade && listed(head_busier_);
-      d.rotated.angle = static_cast<float>(busier ? ori::wrap_dir_deg(h.head_deg + 180) : h.head_deg);
+      d.rotated.angle = static_cast<float>(h.head_deg);
       confidence[i] = h.confidence;
     }
     ctx.emit("detections", std::move(out));

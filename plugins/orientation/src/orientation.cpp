@@ -431,4 +431,13 @@ HeadTail head_by_shade(const cv::Mat& image, const cv::Rect2d& box, const cv::Ro
   return r;
 }
 
+HeadTail head_of(const cv::Mat& edge_image, const cv::Mat& grey, const cv::Rect2d& box, const cv::RotatedRect& part,
+                 HeadRule rule, const HeadTailParams& p, double end_fraction, double min_difference) {
+  if (rule == HeadRule::Darker || rule == HeadRule::Brighter)
+    return head_by_shade(grey, box, part, rule == HeadRule::Darker, end_fraction, min_difference);
+  HeadTail h = head_tail(edge_image, box, part.angle, p);
+  if (h.known && rule == HeadRule::MoreLines) h.head_deg = wrap_dir_deg(h.head_deg + 180);
+  return h;
+}
+
 }  // namespace graspflow::orientation

@@ -165,6 +165,23 @@ struct HeadTail {
 // lines (by their midpoints) or edge pixels on either side; the side with more is the tail.
 HeadTail head_tail(const cv::Mat& gray, const cv::Rect2d& box, double axis_deg, const HeadTailParams& p);
 
+// `box` grown by `margin_px` on each side and clipped to an image of `size` (as it is for
+// margin_px <= 0 or an empty box).
+inline cv::Rect2d grown_box(const cv::Rect2d& box, double margin_px, cv::Size size) {
+  if (!(margin_px > 0) || !(box.area() > 0)) return box;
+  return cv::Rect2d(box.x - margin_px, box.y - margin_px, box.width + 2 * margin_px, box.height + 2 * margin_px) &
+         cv::Rect2d(0, 0, size.width, size.height);
+}
+
+// Which way a part's head is told: §3.7's rule (the half with fewer lines; screws), the half with
+// more lines, or the darker / brighter end (head_by_shade).
+enum class HeadRule { FewerLines, MoreLines, Darker, Brighter };
+
+// The head of the oriented part `part` in `box` by `rule`: head_tail on `edge_image` (turned 180°
+// for MoreLines), or head_by_shade on `grey`.
+HeadTail head_of(const cv::Mat& edge_image, const cv::Mat& grey, const cv::Rect2d& box, const cv::RotatedRect& part,
+                 HeadRule rule, const HeadTailParams& p, double end_fraction = 0.15, double min_difference = 8);
+
 // The head of a part whose ends differ in shade, not in texture (a pen's dark cap, a lighter's metal
 // top): the mean grey of each end of the part, `end_fraction` of the chord of `box` through
 // part.center along part.angle, within part.size.height / 4 of the axis (the central half of the

@@ -13,6 +13,7 @@
 
 #include "file_list.hpp"
 #include "labels.hpp"
+#include "inputs.hpp"
 #include "orientation.hpp"
 
 namespace fs = std::filesystem;
@@ -64,9 +65,7 @@ int main(int argc, char** argv) {
       cv::Mat gray;
       cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
       const cv::Mat& edges_from = colour_edges ? image : gray;
-      auto listed = [&](const std::vector<std::string>& v, int cls) {
-        return cls >= 0 && std::size_t(cls) < names.size() && std::find(v.begin(), v.end(), names[std::size_t(cls)]) != v.end();
-      };
+
       const auto in = gl::read_labels((fs::path(boxes) / fs::path(f).filename()).string(), image.size());
       std::vector<gl::Box> result;
       for (const auto& b : in.boxes) {
@@ -81,18 +80,15 @@ int main(int argc, char** argv) {
         p.hough.join_gap_px = join_gap_px;
         p.hough.min_length_px = go::min_line_length_px_from_focal(len->second, focal_px, distance_m, factor);
         const cv::Rect2d box = gl::enclosing_box(b, image.size());
-        const cv::Rect2d grown = cv::Rect2d(box.x - margin_px, box.y - margin_px, box.width + 2 * margin_px,
-                                            box.height + 2 * margin_px) & cv::Rect2d(0, 0, image.cols, image.rows);
-        const go::Orientation o = go::estimate_orientation(edges_from, grown, p);
+        const go::Orientation o = go::estimate_orientation(edges_from, go::grown_box(box, margin_px, image.size()), p);
         if (!o.found) continue;  // no line: nothing to say about this object's angle
         ++found;
-        const bool darker = listed(head_darker, b.cls), by_shade = darker || listed(head_brighter, b.cls);
+        const std::string label = b.cls >= 0 && std::size_t(b.cls) < names.size() ? names[std::size_t(b.cls)] : "";
         const cv::RotatedRect part(cv::Point2f(o.axis.picking_point), cv::Size2f(float(o.axis.along_px), float(o.axis.across_px)),
                                    float(o.axis.angle_deg));
         go::HeadTailParams hp;
         hp.canny.colour = colour_edges;
-        go::HeadTail ht = by_shade ? go::head_by_shade(gray, box, part, darker) : go::head_tail(edges_from, box, o.axis.angle_deg, hp);
-        if (ht.known && !by_shade && listed(head_busier, b.cls)) ht.head_deg = go::wrap_dir_deg(ht.head_deg + 180);
+        const go::HeadTail ht = go::head_of(edges_from, gray, box, part, go::head_rule(label, head_darker, head_brighter, head_busier), hp);
         heads += ht.known;
         result.push_back({b.cls, o.axis.picking_point.x, o.axis.picking_point.y, std::max(o.axis.along_px, 1.0),
                           std::max(o.axis.across_px, 1.0), ht.known ? ht.head_deg : o.axis.angle_deg, b.score});
