@@ -30,8 +30,9 @@ target_link_libraries(graspflow_sim_make_textures PRIVATE opencv_imgproc opencv_
 
 # Labelled data sets (images, depth, JSON ground truth, YOLO labels) rendered by the camera nodes.
 add_executable(graspflow_sim_dataset tools/sim_dataset.cpp)
-# graspflow_labels (web/): the oriented-box label files the labelling page and the evaluations read.
-target_link_libraries(graspflow_sim_dataset PRIVATE graspflow_core graspflow_labels CLI11::CLI11 nlohmann_json::nlohmann_json
+# graspflow_labels (web/): the oriented-box label files the labelling page and the evaluations read;
+# graspflow_sim_world for the arm models, their IK and MJCF joint names (--shot-tcp).
+target_link_libraries(graspflow_sim_dataset PRIVATE graspflow_core graspflow_labels graspflow_sim_world CLI11::CLI11 nlohmann_json::nlohmann_json
                       opencv_imgcodecs)
 add_dependencies(graspflow_sim_dataset graspflow_sim)
 graspflow_warnings(graspflow_sim_dataset)

@@ -111,6 +111,15 @@ class CannyHoughOrientation : public gf::Node {
     c.param<std::string>("picking_point", "lines",
                          "§3.6's two choices: the centre of the lines (preferred by the paper) or the box centre")
         .one_of({"lines", "box_centre"});
+    c.param<double>("box_fit_deg", 0.0,
+                    "> 0: the lines' direction must fit the detector's box (a part of the class's width at that angle "
+                    "has that box's aspect, within this many degrees), else the next direction is tried (a part under "
+                    "another has the other's edge in its box); 0: the strongest direction (§3.6)")
+        .range(0, 90);
+    c.param<std::vector<double>>("object_widths_m", std::vector<double>{},
+                                 "per class id: the part's widest extent across its axis, m (a screw's head), for "
+                                 "box_fit_deg; missing class: 0")
+        .range(0, 10);
     return c;
   }
 
@@ -133,6 +142,10 @@ class CannyHoughOrientation : public gf::Node {
     distance_m_ = p.get<double>("distance_m");
     fixed_min_px_ = p.get<double>("min_line_length_px");
     margin_px_ = p.get<double>("box_margin_px");
+    params_.box_fit_deg = p.get<double>("box_fit_deg");
+    widths_m_ = p.get<std::vector<double>>("object_widths_m");
+    if (params_.box_fit_deg > 0 && fixed_min_px_ > 0)
+      throw std::invalid_argument("box_fit_deg needs the pixel scale of eq. 4.2: it does not go with min_line_length_px");
   }
 
   void process(gf::NodeContext& ctx) override {
@@ -155,11 +168,20 @@ class CannyHoughOrientation : public gf::Node {
       auto& d = out.items[i];
       const cv::Rect2d box = search_box(d, margin_px_, src.size());
       ori::OrientationParams p = params_;
-      const double length = d.class_id >= 0 && static_cast<std::size_t>(d.class_id) < lengths_m_.size()
-                                ? lengths_m_[static_cast<std::size_t>(d.class_id)]
-                                : length_m_;
-      p.hough.min_length_px = min_length(img, depth, box, length);
+      const auto of_class = [&](const std::vector<double>& v, double otherwise) {
+        return d.class_id >= 0 && static_cast<std::size_t>(d.class_id) < v.size() ? v[static_cast<std::size_t>(d.class_id)]
+                                                                                 : otherwise;
+      };
+      if (fixed_min_px_ > 0) {
+        p.hough.min_length_px = fixed_min_px_;
+      } else {
+        const double scale = px_per_m(img, depth, box);
+        p.hough.min_length_px = factor_ * of_class(lengths_m_, length_m_) * scale;
+        p.part_width_px = of_class(widths_m_, 0.0) * scale;
+        p.fit_box = d.box;
+      }
       const ori::Orientation o = ori::estimate_orientation(src, box, p);
+      if (o.unfit > 0) ctx.record("orientation_unfit_directions", o.unfit);
       ctx.record("orientation_found", o.found ? 1.0 : 0.0);
       ctx.record("orientation_min_length_px", p.hough.min_length_px);
       if (!o.found) {
@@ -177,10 +199,9 @@ class CannyHoughOrientation : public gf::Node {
   }
 
  private:
-  // Eq. 4.2 for one box: the distance from the depth image where it has one, the pixel size from
-  // the parameter or the camera model.
-  double min_length(const gf::Image& img, const gf::DepthImage* depth, const cv::Rect2d& box, double length_m) const {
-    if (fixed_min_px_ > 0) return fixed_min_px_;
+  // Eq. 4.2's scale for one box, px per metre of the part: 1 / (PixelSize * Distance), the distance
+  // from the depth image where it has one, the pixel size from the parameter or the camera model.
+  double px_per_m(const gf::Image& img, const gf::DepthImage* depth, const cv::Rect2d& box) const {
     double distance = distance_m_;
     if (depth) {
       const cv::Rect roi = cv::Rect(box) & cv::Rect(0, 0, depth->depth.cols, depth->depth.rows);
@@ -195,17 +216,17 @@ class CannyHoughOrientation : public gf::Node {
         distance = z[z.size() / 2];
       }
     }
-    if (pixel_size_ > 0) return ori::min_line_length_px(length_m, pixel_size_, distance, factor_);
+    if (pixel_size_ > 0) return ori::min_line_length_px(1.0, pixel_size_, distance, 1.0);
     const gf::CameraModel* cam = img.camera ? &*img.camera : depth && depth->camera ? &*depth->camera : nullptr;
     if (!cam || !(cam->fx > 0 && cam->fy > 0))
       throw std::invalid_argument("pixel_size is 0 and the image has no CameraModel: set pixel_size "
                                   "(pitch / focal length) or min_line_length_px");
     // A line can point any way: the mean of the two focal lengths.
-    return ori::min_line_length_px_from_focal(length_m, 0.5 * (cam->fx + cam->fy), distance, factor_);
+    return ori::min_line_length_px_from_focal(1.0, 0.5 * (cam->fx + cam->fy), distance, 1.0);
   }
 
   ori::OrientationParams params_;
-  std::vector<double> lengths_m_;
+  std::vector<double> lengths_m_, widths_m_;
   double length_m_ = 0, factor_ = 0.7, pixel_size_ = 0, distance_m_ = 0.5, fixed_min_px_ = 0, margin_px_ = 0;
 };
 

@@ -338,21 +338,43 @@ Axis axis_and_picking_point(const std::vector<Line>& lines, double angle_deg, co
   return ax;
 }
 
+double box_axis_deg(const cv::Rect2d& box, double part_width_px) {
+  if (!(box.width > 0 && box.height > 0)) return std::numeric_limits<double>::quiet_NaN();
+  const double w = std::max(0.0, part_width_px);
+  return std::atan2(std::max(0.0, box.height - w), std::max(0.0, box.width - w)) / kDeg;
+}
+
 Orientation estimate_orientation(const cv::Mat& gray, const cv::Rect2d& box, const OrientationParams& p) {
   Orientation o;
   cv::Rect roi;
   const cv::Mat edges = edges_in_box(gray, box, p.canny, &roi);
   if (edges.empty()) return o;
-  const auto lines = hough(edges, roi.tl(), p.hough);
+  std::vector<Line> lines = hough(edges, roi.tl(), p.hough);
   o.lines = static_cast<int>(lines.size());
-  const auto kept = remove_outlier_lines(lines, p.outlier_deg);
-  o.inliers = static_cast<int>(kept.size());
-  if (kept.empty()) return o;
-  o.found = true;
-  std::vector<cv::Point> px;
-  cv::findNonZero(edges, px);
-  for (auto& q : px) q += roi.tl();
-  o.axis = axis_and_picking_point(kept, median_angle(kept), box, p.picking, px);
+  const bool fit = p.box_fit_deg > 0;
+  const double expected = fit ? box_axis_deg(p.fit_box.area() > 0 ? p.fit_box : box, p.part_width_px) : 0;
+  constexpr int kDirections = 3;
+  for (int tries = 0; tries < (fit ? kDirections : 1) && !lines.empty(); ++tries) {
+    const auto kept = remove_outlier_lines(lines, p.outlier_deg);
+    if (kept.empty()) break;
+    const double angle = median_angle(kept);
+    if (fit && std::isfinite(expected) && std::abs(std::abs(angle) - expected) > p.box_fit_deg) {
+      ++o.unfit;
+      // The next direction from the lines outside this one's threshold.
+      std::vector<Line> rest;
+      for (const Line& l : lines)
+        if (std::abs(axis_diff_deg(l.angle_deg(), angle)) > p.outlier_deg) rest.push_back(l);
+      lines = std::move(rest);
+      continue;
+    }
+    o.inliers = static_cast<int>(kept.size());
+    o.found = true;
+    std::vector<cv::Point> px;
+    cv::findNonZero(edges, px);
+    for (auto& q : px) q += roi.tl();
+    o.axis = axis_and_picking_point(kept, angle, box, p.picking, px);
+    return o;
+  }
   return o;
 }
 

@@ -127,17 +127,32 @@ struct Axis {
 Axis axis_and_picking_point(const std::vector<Line>& lines, double angle_deg, const cv::Rect2d& box,
                             PickingPoint mode = PickingPoint::Lines, const std::vector<cv::Point>& edge_px = {});
 
+// The axis angle, folded to [0, 90] degrees, of a straight part `part_width_px` wide whose
+// axis-aligned box is `box`: a part of length l at angle t has the box l|cos t| + w|sin t| by
+// l|sin t| + w|cos t|, so for a long part the box less its width on each side is the axis's
+// own extent, atan2(h - w, w_box - w). NaN for an empty box.
+double box_axis_deg(const cv::Rect2d& box, double part_width_px);
+
 struct OrientationParams {
   CannyParams canny;
   HoughParams hough;  // min_length_px from eq. 4.2
   double outlier_deg = 10;
   PickingPoint picking = PickingPoint::Lines;
+  // > 0: the lines' direction must fit the box (box_axis_deg of fit_box, the detector's box, and
+  // part_width_px, within this many degrees, folded to [0, 90]). A part lying under another has
+  // the other's long edge inside its box, often longer than its own visible lines; that direction
+  // rarely fits the box's shape. Then the next-strongest direction is tried (up to 3); none
+  // fits: no angle. 0: the strongest direction, as [UR10e-binpick] §3.6.
+  double box_fit_deg = 0;
+  double part_width_px = 0;
+  cv::Rect2d fit_box;  // empty: the box searched
 };
 
 struct Orientation {
   bool found = false;  // false: no line survived (angle and axis meaningless)
   int lines = 0;       // Hough lines found
   int inliers = 0;     // after remove_outlier_lines
+  int unfit = 0;       // directions left out for not fitting the box (box_fit_deg)
   Axis axis;
 };
 

@@ -230,6 +230,16 @@ TEST(OrientationNodes, DepthGivesEq42ItsDistance) {
 }
 
 TEST(OrientationNodes, EmptyInputsPassThrough) {
+  {
+    // The box fit needs eq. 4.2's pixel scale for the part's width: an error when the node starts.
+    testing::NodeRunner orient("canny_hough_orientation", {GRASPFLOW_PLUGIN_DIR});
+    orient.params("{object_length_m: 0.05, min_line_length_px: 50, box_fit_deg: 10}")
+        .push<Image>("image", image(bin_image()), 1)
+        .push<Detections>("detections", Detections{}, 1);
+    const auto r = orient.run();
+    EXPECT_FALSE(r.ok);
+    EXPECT_NE(r.error.find("box_fit_deg"), std::string::npos) << r.error;
+  }
   const Scene s = scene();
   testing::NodeRunner orient("canny_hough_orientation", {GRASPFLOW_PLUGIN_DIR});
   orient.params("{object_length_m: 0.05}")
@@ -268,6 +278,44 @@ TEST(OrientationNodes, BoxOverTheImageEdgeIsClipped) {
   const auto& d = orient.outputs("detections").at(0).get<Detections>().items.at(0);
   EXPECT_LT(std::abs(ori::axis_diff_deg(d.rotated.angle, 0)), 1.5);
   EXPECT_LE(d.rotated.center.x, 320.0f);
+}
+
+// box_fit_deg with the class's width (class id 3 here): a bar lying over a screw's middle, whose
+// edge is the strongest direction in the screw's box, is not given as the screw's axis.
+TEST(OrientationNodes, BoxFitPassesOverAnotherPartsEdge) {
+  Screw s;
+  s.head_deg = 25;
+  s.centre = {160, 160};
+  cv::Mat m = bin_image();
+  Detections dets;
+  dets.items = {detection(draw_screw(m, s))};
+  const cv::RotatedRect bar(cv::Point2f(160, 160), cv::Size2f(200, 56), 105.f);
+  cv::Point2f corners[4];
+  bar.points(corners);
+  cv::fillConvexPoly(m, std::vector<cv::Point>(corners, corners + 4), cv::Scalar(120), cv::LINE_AA);
+  add_noise(m, 3, 5);
+  // 24 px lines: 0.48 of the 120 px screw at 1200 px / 0.5 m.
+  const std::string base = "{object_length_m: 0.05, length_factor: 0.2, distance_m: 0.5";
+  double without = 0;
+  for (const bool fit : {false, true}) {
+    testing::NodeRunner orient("canny_hough_orientation", {GRASPFLOW_PLUGIN_DIR});
+    orient.params(base + (fit ? ", box_fit_deg: 10, object_widths_m: [0, 0, 0, 0.01]}" : "}"))
+        .push<Image>("image", image(m), 1)
+        .push<Detections>("detections", dets, 1);
+    const auto r = orient.run();
+    ASSERT_TRUE(r.ok) << r.error;
+    const auto& d = orient.outputs("detections").at(0).get<Detections>().items.at(0);
+    if (!fit) {
+      ASSERT_GT(d.rotated.size.width, 0);
+      without = d.rotated.angle;
+      EXPECT_LT(std::abs(ori::axis_diff_deg(without, 105)), 3) << "the premise: the bar's edge is the strongest";
+      continue;
+    }
+    EXPECT_GE(metric_sum(r, "orientation_unfit_directions"), 1.0);
+    if (d.rotated.size.width > 0) {
+      EXPECT_GT(std::abs(ori::axis_diff_deg(d.rotated.angle, 105)), 20) << d.rotated.angle;
+    }
+  }
 }
 
 TEST(OrientationNodes, BadParametersAreLoadErrorsAndAMissingCameraARunError) {

@@ -252,5 +252,54 @@ TEST(Orientation, CollinearPiecesAreJoinedIntoOneLine) {
   }
 }
 
+// A screw under another part (a lighter-like bar across its middle): inside the screw's box the
+// bar's long edges are longer than what is left of the screw's flanks, so §3.6's strongest
+// direction is the bar's. box_fit_deg takes the direction that fits the box's shape instead, or
+// none. The box cannot tell its two diagonals apart: a bar along the other diagonal (a screw at
+// 50°, the bar at -50°) fits as well, so the poses here are not such. (cv::HoughLinesP samples the edge pixels at random: which short flank pieces it returns
+// varies, so the counts below are over six poses.)
+TEST(Orientation, AnotherPartsEdgeThatDoesNotFitTheBoxIsPassedOver) {
+  ASSERT_NEAR(ori::box_axis_deg(cv::Rect2d(0, 0, 100, 24), 24), 0.0, 1e-9);
+  ASSERT_NEAR(ori::box_axis_deg(cv::Rect2d(0, 0, 90, 90), 20), 45.0, 1e-9);
+  EXPECT_TRUE(std::isnan(ori::box_axis_deg(cv::Rect2d(), 10)));
+  int bar_strongest = 0, fitted_right = 0, poses = 0;
+  for (const double deg : {25.0, -20.0, 160.0, 5.0, -65.0, 110.0}) {
+    ++poses;
+    Screw s;
+    s.head_deg = deg;
+    s.centre = {160, 160};
+    cv::Mat img = bin_image();
+    const cv::Rect2d box = draw_screw(img, s);
+    // The bar: 200 x 56 px, its long axis 80° off the screw's, over the screw's middle.
+    const cv::RotatedRect bar(cv::Point2f(160, 160), cv::Size2f(200, 56), float(deg + 80));
+    cv::Point2f corners[4];
+    bar.points(corners);
+    std::vector<cv::Point> q(corners, corners + 4);
+    cv::fillConvexPoly(img, q, cv::Scalar(120), cv::LINE_AA);
+    add_noise(img, 3, int(deg) + 100);
+    const auto off_bar = [&](const ori::Orientation& o) { return std::abs(ori::axis_diff_deg(o.axis.angle_deg, deg + 80)); };
+    ori::OrientationParams p;
+    p.hough.min_length_px = 24;
+    const auto strongest = ori::estimate_orientation(img, box, p);
+    if (strongest.found && off_bar(strongest) < 3) ++bar_strongest;
+    p.box_fit_deg = 10;
+    p.part_width_px = 2 * s.head_half_width;
+    p.fit_box = box;
+    const auto fitted = ori::estimate_orientation(img, box, p);
+    if (fitted.found) {
+      EXPECT_GT(off_bar(fitted), 20) << deg << ": the bar's direction does not fit the box";
+      if (std::abs(ori::axis_diff_deg(fitted.axis.angle_deg, deg)) < 2) ++fitted_right;
+    }
+    // With the screw's flanks too short as well, nothing fits: no angle rather than the bar's.
+    p.hough.min_length_px = 60;
+    const auto none = ori::estimate_orientation(img, box, p);
+    EXPECT_FALSE(none.found) << deg << ": found " << none.axis.angle_deg;
+  }
+  std::printf("the bar's edge the strongest direction in %d of %d poses; with box_fit_deg the screw's axis in %d\n",
+              bar_strongest, poses, fitted_right);
+  EXPECT_GE(bar_strongest, poses - 1) << "the premise: the bar's edge wins without the fit";
+  EXPECT_GE(fitted_right, poses - 2);
+}
+
 }  // namespace
 }  // namespace graspflow::test

@@ -4,6 +4,7 @@
 // image's oriented boxes (NAME.obb.txt: centre = picking point, angle = tail -> head, score kept)
 // for graspflow eval-orientation.
 //   graspflow orient --images DIR --boxes DIR --out DIR --focal-px 1364 --distance-m 0.5 --length screw=0.05 ...
+//       [--box-fit-deg 10 --width screw=0.013 ...]
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -26,7 +27,8 @@ int main(int argc, char** argv) {
   std::string images, boxes, out, names_file;
   double focal_px = 0, distance_m = 0.5, outlier_deg = 10, factor = 0.7, margin_px = 0, join_gap_px = 0;
   bool colour_edges = false;
-  std::vector<std::string> lengths, head_darker, head_brighter, head_busier;
+  std::vector<std::string> lengths, widths, head_darker, head_brighter, head_busier;
+  double box_fit_deg = 0;
   app.add_option("--images", images, "Folder of images")->required();
   app.add_option("--boxes", boxes, "Folder of label files with the boxes (NAME.txt / NAME.obb.txt; default: --images)");
   app.add_option("--out", out, "Folder for NAME.obb.txt")->required();
@@ -40,6 +42,10 @@ int main(int argc, char** argv) {
   app.add_option("--length-factor", factor, "Eq. 4.2's share of the expected length")->capture_default_str()->check(CLI::Range(0.05, 1.0));
   app.add_option("--box-margin-px", margin_px, "px added on each side of a box")->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--join-gap-px", join_gap_px, "collinear pieces up to this far apart are one line (0: off)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--box-fit-deg", box_fit_deg, "> 0: the lines' direction must fit the box's shape within this (0: off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 90.0));
+  app.add_option("--width", widths, "CLASS=METRES: a class's widest extent across its axis, for --box-fit-deg (default 0)");
   app.add_flag("--colour-edges", colour_edges, "edges from the colour channel with the strongest gradient, not the grey");
   app.add_option("--head-darker", head_darker, "classes whose head is the darker end");
   app.add_option("--head-brighter", head_brighter, "classes whose head is the brighter end");
@@ -48,13 +54,18 @@ int main(int argc, char** argv) {
   try {
     if (boxes.empty()) boxes = images;
     const auto names = gl::read_names(names_file.empty() ? (fs::path(images) / "classes.txt").string() : names_file);
-    std::map<int, double> length_of;
-    for (const auto& l : lengths) {
-      const auto eq = l.find('=');
-      const auto it = eq == std::string::npos ? names.end() : std::find(names.begin(), names.end(), l.substr(0, eq));
-      if (it == names.end()) throw std::runtime_error("--length '" + l + "': not CLASS=METRES with a class of the names file");
-      length_of[int(it - names.begin())] = std::stod(l.substr(eq + 1));
-    }
+    const auto per_class = [&](const std::vector<std::string>& entries, const char* option) {
+      std::map<int, double> of;
+      for (const auto& l : entries) {
+        const auto eq = l.find('=');
+        const auto it = eq == std::string::npos ? names.end() : std::find(names.begin(), names.end(), l.substr(0, eq));
+        if (it == names.end())
+          throw std::runtime_error(std::string(option) + " '" + l + "': not CLASS=METRES with a class of the names file");
+        of[int(it - names.begin())] = std::stod(l.substr(eq + 1));
+      }
+      return of;
+    };
+    const std::map<int, double> length_of = per_class(lengths, "--length"), width_of = per_class(widths, "--width");
     const auto files = graspflow::io::expand_pattern(images, {"png", "jpg", "jpeg", "bmp", "tif", "tiff"});
     if (files.empty()) throw std::runtime_error("no images in " + images);
     fs::create_directories(out);
@@ -80,6 +91,10 @@ int main(int argc, char** argv) {
         p.hough.join_gap_px = join_gap_px;
         p.hough.min_length_px = go::min_line_length_px_from_focal(len->second, focal_px, distance_m, factor);
         const cv::Rect2d box = gl::enclosing_box(b, image.size());
+        p.box_fit_deg = box_fit_deg;
+        p.fit_box = box;
+        const auto width = width_of.find(b.cls);
+        p.part_width_px = width == width_of.end() ? 0.0 : width->second * focal_px / distance_m;
         const go::Orientation o = go::estimate_orientation(edges_from, go::grown_box(box, margin_px, image.size()), p);
         if (!o.found) continue;  // no line: nothing to say about this object's angle
         ++found;

@@ -39,6 +39,9 @@ Contract SimWorldResource::describe() {
   c.param<std::vector<std::string>>("place", std::vector<std::string>{},
                                     "objects put at known places before the randomisation: 'ID X Y [YAW_DEG]' each, world "
                                     "metres (the height as in the scene)");
+  c.param<std::vector<std::string>>("joints", std::vector<std::string>{},
+                                    "initial joint positions that replace the scene's: 'JOINT VALUE' each (MJCF joint "
+                                    "name, rad or m), where an arm stands when the world starts");
   return c;
 }
 
@@ -66,6 +69,14 @@ std::shared_ptr<World> SimWorldResource::create(ResourceContext& ctx) {
     if (!ok || (in >> rest) || !std::isfinite(pl.yaw_deg == pl.yaw_deg ? pl.yaw_deg : 0.0))
       throw std::invalid_argument("parameter 'place': '" + entry + "' is not 'ID X Y [YAW_DEG]'");
     options.place.push_back(pl);
+  }
+  for (const std::string& entry : p.get<std::vector<std::string>>("joints")) {
+    std::istringstream in(entry);
+    std::pair<std::string, double> joint;
+    std::string rest;
+    if (!(in >> joint.first >> joint.second) || !std::isfinite(joint.second) || (in >> rest))
+      throw std::invalid_argument("parameter 'joints': '" + entry + "' is not 'JOINT VALUE'");
+    options.joints.push_back(joint);
   }
   if (!options.randomised()) options.seed = 0;
   return std::make_shared<World>(p.get<std::string>("scene"), options);

@@ -194,6 +194,13 @@ void World::read_initial_joints() {
       throw SimError("scene '" + scene_file_ + "': numeric '" + name + "' must hold one value");
     data_->qpos[model_->jnt_qposadr[j]] = model_->numeric_data[model_->numeric_adr[i]];
   }
+  for (const auto& [joint, value] : options_.joints) {
+    const int j = mj_name2id(model_, mjOBJ_JOINT, joint.c_str());
+    if (j < 0 || (model_->jnt_type[j] != mjJNT_HINGE && model_->jnt_type[j] != mjJNT_SLIDE))
+      throw SimError("parameter 'joints': scene '" + scene_file_ + "' has no hinge or slide joint '" + joint + "'");
+    if (!std::isfinite(value)) throw SimError("parameter 'joints': joint '" + joint + "' is given no finite value");
+    data_->qpos[model_->jnt_qposadr[j]] = value;
+  }
   for (int a = 0; a < model_->nu; ++a) {
     if (model_->actuator_trntype[a] != mjTRN_JOINT) continue;
     const int j = model_->actuator_trnid[2 * a];

@@ -57,10 +57,14 @@ struct WorldOptions {
     }
   };
   std::vector<Placement> place;
+  // Initial joint positions (rad or m) that replace the scene's qpos numerics, by MJCF joint name:
+  // where an arm stands when the world starts (a dataset shot from another pose of the arm).
+  std::vector<std::pair<std::string, double>> joints;
   bool operator==(const WorldOptions& o) const {
     return seed == o.seed && pose_jitter_m == o.pose_jitter_m && yaw_jitter_deg == o.yaw_jitter_deg &&
            light_jitter == o.light_jitter && texture_jitter == o.texture_jitter && path_jitter_m == o.path_jitter_m &&
-           path_start_s == o.path_start_s && place == o.place && keep_apart == o.keep_apart;
+           path_start_s == o.path_start_s && place == o.place && keep_apart == o.keep_apart &&
+           joints == o.joints;
   }
   bool randomised() const {
     return pose_jitter_m > 0 || yaw_jitter_deg > 0 || light_jitter > 0 || texture_jitter > 0 || path_jitter_m > 0;

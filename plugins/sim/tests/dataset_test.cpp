@@ -9,6 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
+#include <sys/wait.h>
+
+#include <Eigen/Geometry>
 
 #include "sim_test_util.hpp"
 
@@ -100,4 +103,81 @@ TEST(SimDataset, ObjectInstancesShareTheirClassUnlessAskedOtherwise) {
     else EXPECT_EQ(bytes(out / "classes.txt"), "screw_0\nscrew_1\nscrew_2\nscrew_3\nscrew_4\nscrew_5\nlighter\nmarker\n");
   }
   fs::remove_all(out);
+}
+
+namespace {
+
+// The camera's position in the world from a frame's JSON: pose_world * pose_sensor^-1 of an object.
+Eigen::Vector3d camera_position(const nlohmann::json& gt) {
+  const auto pose = [](const nlohmann::json& p) {
+    const auto& q = p["quaternion_wxyz"];
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = Eigen::Quaterniond(q[0].get<double>(), q[1].get<double>(), q[2].get<double>(), q[3].get<double>()).toRotationMatrix();
+    t.translation() = Eigen::Vector3d(p["position"][0].get<double>(), p["position"][1].get<double>(), p["position"][2].get<double>());
+    return t;
+  };
+  const auto& o = gt["objects"][0];
+  return (pose(o["pose_world"]) * pose(o["pose_sensor"]).inverse()).translation();
+}
+
+// The binpick wrist camera, 160 x 120; `extra` the options under test. The exit status.
+int binpick_set(const fs::path& out, const std::string& extra) {
+  fs::remove_all(out);
+  const std::string cmd = std::string(SIM_DATASET_TOOL) + " --scene '" + sim_test::scene("binpick_ur10e.xml") +
+                          "' --node sim_mono_camera --camera eye_in_hand --width 160 --height 120 --plugin-path '" GRASPFLOW_PLUGIN_DIR
+                          "' --out '" + out.string() + "' " + extra + " > '" + out.string() + ".log' 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+// --shot-tcp puts the arm where station_pick's bin_shot_tcp does: the camera (75 mm along the
+// flange's x) over the bin's centre (0.6, -0.25), not beside it as at the scene's initial joints.
+TEST(SimDataset, ShotTcpMovesTheWristCameraToTheGraphsShotPose) {
+  const fs::path out = fs::temp_directory_path() / "graspflow_sim_dataset_test_shot";
+  ASSERT_EQ(binpick_set(out, "--count 1"), 0);
+  const Eigen::Vector3d initial = camera_position(nlohmann::json::parse(bytes(out / "000000.json")));
+  ASSERT_EQ(binpick_set(out, "--count 1 --arm ur10e --tcp-offset 0.225 --shot-tcp 0.525 -0.25 0.635 0"), 0);
+  const Eigen::Vector3d shot = camera_position(nlohmann::json::parse(bytes(out / "000000.json")));
+  EXPECT_GT((initial.head<2>() - Eigen::Vector2d(0.6, -0.25)).norm(), 0.05) << initial.transpose();
+  EXPECT_LT((shot.head<2>() - Eigen::Vector2d(0.6, -0.25)).norm(), 0.005) << shot.transpose();
+  // Unreachable, or without the arm: a usage error that names the option.
+  EXPECT_EQ(binpick_set(out, "--count 1 --arm ur10e --tcp-offset 0.225 --shot-tcp 2.5 0 0.6 0"), 2);
+  EXPECT_NE(bytes(out.string() + ".log").find("--shot-tcp"), std::string::npos) << bytes(out.string() + ".log");
+  EXPECT_NE(binpick_set(out, "--count 1 --shot-tcp 0.525 -0.25 0.635 0"), 0);
+  // A joint the scene lacks: the world's error names the parameter.
+  EXPECT_NE(binpick_set(out, "--count 1 --set \"world.joints=['no_such_joint 0.1']\""), 0);
+  EXPECT_NE(bytes(out.string() + ".log").find("no_such_joint"), std::string::npos) << bytes(out.string() + ".log");
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
+}
+
+// Six parts dropped onto one spot: the contacts blow the physics up in most draws and MuJoCo
+// resets the model (the arm goes back to its zero joints). Such a draw is drawn again with another
+// world seed, so every frame written is taken from the shot pose; without any randomisation every
+// draw is the same, and the tool gives up with an error rather than write a wrong frame.
+TEST(SimDataset, AFrameWhosePhysicsWasResetIsDrawnAgain) {
+  const fs::path out = fs::temp_directory_path() / "graspflow_sim_dataset_test_reset";
+  const std::string pile = " --settle 0.5 --arm ur10e --tcp-offset 0.225 --shot-tcp 0.525 -0.25 0.635 0 --set \"world.place=["
+                           "'screw_0 0.6 -0.25 0', 'screw_1 0.6 -0.25 90', 'screw_2 0.6 -0.25 45', 'lighter 0.6 -0.25 0', "
+                           "'marker 0.6 -0.25 30', 'screw_3 0.6 -0.25 10']\"";
+  const int status = binpick_set(out, "--count 3 --seed 1 --pose-jitter 0.02 --yaw-jitter 180" + pile);
+  ASSERT_EQ(status, 0) << bytes(out.string() + ".log");
+  int redrawn = 0;
+  for (int i = 0; i < 3; ++i) {
+    const auto gt = nlohmann::json::parse(bytes(out / ("00000" + std::to_string(i) + ".json")));
+    EXPECT_EQ(gt["seed"].get<std::int64_t>(), 1 + i);
+    if (gt["world_seed"].get<std::int64_t>() != 1 + i) {
+      ++redrawn;
+      EXPECT_EQ((gt["world_seed"].get<std::int64_t>() - 1 - i) % 1000000000, 0);
+    }
+    EXPECT_LT((camera_position(gt).head<2>() - Eigen::Vector2d(0.6, -0.25)).norm(), 0.005) << "frame " << i;
+  }
+  EXPECT_GE(redrawn, 1) << "the premise: some draws of the pile blow up";
+  EXPECT_NE(bytes(out.string() + ".log").find(std::to_string(redrawn) + " drawn again"), std::string::npos);
+  EXPECT_EQ(binpick_set(out, "--count 1" + pile), 1);
+  EXPECT_NE(bytes(out.string() + ".log").find("the physics was reset in 4 draws"), std::string::npos);
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
 }

@@ -15,6 +15,16 @@
 //
 //   graspflow_sim_dataset --scene plugins/sim/scenes/ur5_kinect.xml --camera kinect --count 100
 //       --seed 1 --pose-jitter 0.05 --yaw-jitter 180 --light-jitter 0.3 --texture-jitter 0.2 --out /tmp/ur5_set
+//
+// A camera on an arm shoots from the scene's initial joints, or with --arm and --shot-tcp from the
+// pose a graph moves the arm to (station_pick's bin_shot_tcp / station_shot_tcp: TCP at x, y, z in
+// the arm's base frame, which is the scene's world frame, pointing down, turned by yaw). --set passes
+// any other parameter of the world or the camera (world.keep_apart=true, world.place=[...]).
+//
+// A frame whose physics blew up (MuJoCo resets an unstable model to its initial state: the arm
+// leaves the shot pose and the camera sees something else) is drawn again with another world seed
+// (seed + i + k * 10^9, k = 1, 2, 3; the JSON's "world_seed"), so every frame written is a frame of
+// the shot pose.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -27,7 +37,10 @@
 #include "graspflow/runtime.hpp"
 #include "graspflow/types/ground_truth.hpp"
 #include "graspflow/types/image.hpp"
+#include "ik.hpp"
 #include "labels.hpp"
+#include "robot_model.hpp"
+#include "sim_arm.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -64,6 +77,34 @@ graspflow::labels::Box oriented_box(const cv::Mat& mask, double angle_deg, int c
   return {cls, am * c - bm * s, am * s + bm * c, a1 - a0 + 1, b1 - b0 + 1, graspflow::labels::wrap_degrees(angle_deg)};
 }
 
+// 'JOINT VALUE' entries for sim_world's `joints`: the IK solution of `model` (with a TCP `tcp_offset`
+// along the flange z) nearest its "shot" pose for the TCP at tcp = x, y, z (m), yaw (deg), pointing down.
+std::vector<std::string> shot_joints(const std::string& model_name, double tcp_offset, const std::vector<double>& tcp) {
+  namespace arms = graspflow::arms;
+  arms::RobotModel model = arms::robot_by_name(model_name);
+  model.tool = Eigen::Isometry3d::Identity();
+  model.tool.translation().z() = tcp_offset;
+  const double yaw = tcp[3] * M_PI / 180;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear().col(0) = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0);
+  pose.linear().col(2) = -Eigen::Vector3d::UnitZ();
+  pose.linear().col(1) = pose.linear().col(2).cross(pose.linear().col(0));
+  pose.translation() = Eigen::Vector3d(tcp[0], tcp[1], tcp[2]);
+  const auto shot = model.poses.find("shot");
+  const arms::JointVector seed = shot != model.poses.end() ? shot->second : arms::JointVector::Zero(int(model.dof()));
+  const arms::IkResult r = arms::make_ik_solver(model)->nearest(pose, seed);
+  if (!r.ok) throw std::invalid_argument("--shot-tcp: the " + model_name + " cannot reach it: " + r.error);
+  const auto names = graspflow::sim::sim_arm_config(model_name).joints;
+  std::vector<std::string> joints;
+  for (std::size_t k = 0; k < names.size(); ++k) joints.push_back(names[k] + " " + std::to_string(r.q[int(k)]));
+  return joints;
+}
+
+bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return (a.translation() - b.translation()).norm() < 0.005 &&
+         Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() < 0.5 * M_PI / 180;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,6 +133,16 @@ int main(int argc, char** argv) {
   app.add_option("--labels", label_kind, "YOLO classes: class (screw_0 ... screw_5 are one class, screw) or instance (one per object id)")
       ->capture_default_str()
       ->check(CLI::IsMember({"class", "instance"}));
+  std::string arm;
+  double tcp_offset = 0;
+  std::vector<double> shot_tcp;
+  std::vector<std::string> sets;
+  app.add_option("--arm", arm, "the scene's arm model (ur10e ...), for --shot-tcp");
+  app.add_option("--tcp-offset", tcp_offset, "m from the flange to the TCP along the flange z, for --shot-tcp")->capture_default_str();
+  app.add_option("--shot-tcp", shot_tcp, "X Y Z YAW_DEG: the arm's TCP pose (pointing down) the camera shoots from")
+      ->expected(4)
+      ->needs("--arm");
+  app.add_option("--set", sets, "KEY=VALUE: a parameter of the world or the camera node (world.keep_apart=true)");
   app.add_option("--plugin-path", plugin_dir, "directory of libgraspflow_sim.so (default: the search path)");
   app.add_option("--out", out_dir, "output directory")->required();
   CLI11_PARSE(app, argc, argv);
@@ -121,25 +172,57 @@ int main(int argc, char** argv) {
                             ", yaw_jitter: " + std::to_string(yaw_jitter) + ", light_jitter: " + std::to_string(light_jitter) +
                             ", texture_jitter: " + std::to_string(texture_jitter) + "}}\nnodes:\n  camera: {type: " + node_type +
                             ", params: " + params + "}}\nedges: []\n";
-  for (int i = 0; i < count; ++i) {
-    graspflow::LoadOptions load;
-    load.overrides = {"world.seed=" + std::to_string(seed + i), "camera.seed=" + std::to_string(seed + i)};
-    const auto loaded = graspflow::load_graph_text(graph, "<sim_dataset>", registry, load);
-    if (!loaded.ok()) {
-      for (const auto& d : loaded.diagnostics) std::fprintf(stderr, "%s\n", d.str().c_str());
-      return 1;
+  std::vector<std::string> fixed = sets;
+  if (!shot_tcp.empty()) {
+    try {
+      std::string list;
+      for (const auto& j : shot_joints(arm, tcp_offset, shot_tcp)) list += (list.empty() ? "'" : ", '") + j + "'";
+      fixed.push_back("world.joints=[" + list + "]");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 2;
     }
+  }
+  constexpr int kRedraws = 3;
+  constexpr std::int64_t kRedrawSeedStep = 1000000000;
+  int redrawn = 0;
+  for (int i = 0; i < count; ++i) {
     // With --settle the second frame (t = settle) is the one written: keep the last of each.
     graspflow::Packet image_packet, depth_packet, truth_packet;
-    graspflow::RunOptions run;
-    run.threads = 1;
-    run.observe["camera." + image_port] = [&](const graspflow::Packet& p) { image_packet = p; };
-    run.observe["camera.ground_truth"] = [&](const graspflow::Packet& p) { truth_packet = p; };
-    if (rgbd) run.observe["camera.depth"] = [&](const graspflow::Packet& p) { depth_packet = p; };
-    const auto result = graspflow::run_graph(*loaded.model, run);
-    if (!result.ok) {
-      std::fprintf(stderr, "\nframe %d: %s\n", i, result.error.c_str());
-      return 1;
+    std::optional<Eigen::Isometry3d> first_camera;
+    std::int64_t world_seed = seed + i;
+    for (int attempt = 0;; ++attempt) {
+      graspflow::LoadOptions load;
+      load.overrides = fixed;
+      load.overrides.push_back("world.seed=" + std::to_string(world_seed));
+      load.overrides.push_back("camera.seed=" + std::to_string(seed + i));
+      const auto loaded = graspflow::load_graph_text(graph, "<sim_dataset>", registry, load);
+      if (!loaded.ok()) {
+        for (const auto& d : loaded.diagnostics) std::fprintf(stderr, "%s\n", d.str().c_str());
+        return 1;
+      }
+      first_camera.reset();
+      graspflow::RunOptions run;
+      run.threads = 1;
+      run.observe["camera." + image_port] = [&](const graspflow::Packet& p) { image_packet = p; };
+      run.observe["camera.ground_truth"] = [&](const graspflow::Packet& p) {
+        truth_packet = p;
+        if (!first_camera) first_camera = p.get<graspflow::GroundTruth>().world_T_sensor;
+      };
+      if (rgbd) run.observe["camera.depth"] = [&](const graspflow::Packet& p) { depth_packet = p; };
+      const auto result = graspflow::run_graph(*loaded.model, run);
+      if (!result.ok) {
+        std::fprintf(stderr, "\nframe %d: %s\n", i, result.error.c_str());
+        return 1;
+      }
+      if (same_pose(*first_camera, truth_packet.get<graspflow::GroundTruth>().world_T_sensor)) break;
+      if (attempt == kRedraws) {
+        std::fprintf(stderr, "\nframe %d: the physics was reset in %d draws (seeds %lld + k * %lld): the scene is unstable\n", i,
+                     kRedraws + 1, static_cast<long long>(seed + i), static_cast<long long>(kRedrawSeedStep));
+        return 1;
+      }
+      world_seed += kRedrawSeedStep;
+      ++redrawn;
     }
     const auto& image = image_packet.get<graspflow::Image>();
     const auto& gt = truth_packet.get<graspflow::GroundTruth>();
@@ -156,6 +239,7 @@ int main(int argc, char** argv) {
     j["camera"] = {{"width", cam.width}, {"height", cam.height}, {"fx", cam.fx}, {"fy", cam.fy}, {"cx", cam.cx}, {"cy", cam.cy}};
     j["sensor_frame"] = gt.sensor_frame;
     j["seed"] = seed + i;
+    j["world_seed"] = world_seed;
     std::ofstream labels(base.string() + ".txt");
     std::vector<graspflow::labels::Box> oriented;
     for (const auto& o : gt.objects) {
@@ -181,6 +265,6 @@ int main(int argc, char** argv) {
   }
   std::ofstream names(fs::path(out_dir) / "classes.txt");
   for (const auto& c : classes) names << c << '\n';
-  std::printf("wrote %d frames to %s\n", count, out_dir.c_str());
+  std::printf("wrote %d frames to %s (%d drawn again: the physics was reset)\n", count, out_dir.c_str(), redrawn);
   return 0;
 }
