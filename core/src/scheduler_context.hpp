@@ -229,7 +229,8 @@ class TaskContext final : public NodeContext {
                                                : spdlog::level::err;
     if (!spdlog::should_log(lvl)) return;
     std::string suffix;
-    if (limiter && !limiter->admit(owner, level, message, suffix)) return;
+    // Debug lines are asked for (SPDLOG_LEVEL=debug) to follow every step: never held back.
+    if (limiter && level != LogLevel::Debug && !limiter->admit(owner, level, message, suffix)) return;
     spdlog::log(lvl, "[{}] {}{}", owner, message, suffix);
   }
 
