@@ -111,9 +111,6 @@ case "${1:-run}" in
     # StereoRt100Graph; HandoverGraph skips itself), graphs across ROS processes (Processes,
     # Ur5Split: the bridges' own tests, RosTest, ImageWire, PacketCodec, stay), the pages in Chromium (the
     # servers' tests stay), the PyTorch training smoke run, and the SDK's out-of-tree build.
-    # The path-to-the-wire property test draws 100 targets here (400 in the Release stage): at -O0
-    # under ASan 400 took 250 s, the longest test of the stage.
-    export GRASPFLOW_PROPERTY_TARGETS=100
     export GRASPFLOW_OPENCV_THREADS=1 LSAN_OPTIONS=suppressions=$PWD/tools/sanitizers/lsan.supp \
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:intercept_tls_get_addr=0 \
       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

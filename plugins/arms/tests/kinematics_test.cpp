@@ -12,6 +12,7 @@
 #include "safety.hpp"
 #include "trajectory.hpp"
 #include "graspflow/math.hpp"
+#include "sanitized.hpp"
 
 namespace graspflow::arms {
 namespace {
@@ -57,15 +58,20 @@ TEST(RobotModels, ReadyPoseLooksDownInFrontOfTheRobot) {
   EXPECT_LT(f.linear().col(2).z(), -0.999);
 }
 
-// 10,000 random configurations: every returned solution reproduces the pose to 1e-6, and the
-// generating configuration is among them.
+// 10,000 random configurations (2,000 in the sanitizer builds, where 10,000 took 72 s): every
+// returned solution reproduces the pose to 1e-6, and the generating configuration is among them.
 TEST(UrIk, AllSolutionsMatchForwardKinematics) {
+#if defined(GRASPFLOW_SANITIZED)
+  constexpr int kPoses = 2000;
+#else
+  constexpr int kPoses = 10000;
+#endif
   for (const RobotModel& model : {ur5(), ur10e()}) {
     const UrIkSolver ik(model);
     std::mt19937 rng(42);
     std::uniform_real_distribution<double> u(-kPi, kPi);
     int total = 0, poses_with_8 = 0;
-    for (int n = 0; n < 10000; ++n) {
+    for (int n = 0; n < kPoses; ++n) {
       JointVector q(6);
       for (int j = 0; j < 6; ++j) q[j] = u(rng);
       const Eigen::Isometry3d T = model.fk(q);
@@ -86,7 +92,7 @@ TEST(UrIk, AllSolutionsMatchForwardKinematics) {
       poses_with_8 += sols.size() == 8;
     }
     // Most random poses have all 8 (both shoulders, both wrists, both elbows).
-    EXPECT_GT(poses_with_8, 5000) << model.name;
+    EXPECT_GT(poses_with_8, kPoses / 2) << model.name;
     RecordProperty(model.name + "_solutions", total);
   }
 }

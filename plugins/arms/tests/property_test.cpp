@@ -4,7 +4,7 @@
 // checked here, independently of the guard's own code, against the joint limits, the joint
 // speed and acceleration limits, the TCP speed limit and the workspace box.
 //
-// GRASPFLOW_PROPERTY_TARGETS sets the count (default 400 in the test suite; the issue's
+// GRASPFLOW_PROPERTY_TARGETS sets the count (default 400 in the test suite, 100 in the sanitizer builds; the issue's
 // 10,000: GRASPFLOW_PROPERTY_TARGETS=10000 build/bin/arms_property_test).
 #include <gtest/gtest.h>
 
@@ -14,13 +14,18 @@
 
 #include "arm_params.hpp"
 #include "top_pick.hpp"
+#include "sanitized.hpp"
 
 namespace graspflow::arms {
 namespace {
 
 int target_count() {
-  const char* env = std::getenv("GRASPFLOW_PROPERTY_TARGETS");
-  return env ? std::max(1, std::atoi(env)) : 400;
+  if (const char* env = std::getenv("GRASPFLOW_PROPERTY_TARGETS")) return std::max(1, std::atoi(env));
+#if defined(GRASPFLOW_SANITIZED)
+  return 100;  // at -O0 under ASan 400 took 250 s, the longest test of the sanitizer stage
+#else
+  return 400;
+#endif
 }
 
 struct Violations {

@@ -24,14 +24,7 @@
 #include "kdl_ik.hpp"
 #include "robot_model.hpp"
 #include "graspflow/math.hpp"
-
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define GRASPFLOW_SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define GRASPFLOW_SANITIZED 1
-#endif
-#endif
+#include "sanitized.hpp"
 
 namespace graspflow::arms {
 namespace {
