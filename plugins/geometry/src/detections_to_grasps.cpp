@@ -29,6 +29,8 @@ Contract DetectionsToGrasps::describe() {
   c.input<Image>("image", "the image they were found in: its CameraModel and optical frame (frame_id)");
   c.optional_input<std::vector<double>>("depth", "per detection, metres along the optical axis to the part's top "
                                                  "(two_shot_depth); NaN or absent: the surface height");
+  c.optional_input<std::vector<double>>("head_confidence", "per detection, head_tail's confidence (0: head unknown), "
+                                                           "for head_known_in");
   c.primary_output<GraspTargets>("targets", "top grasps in target_frame: those with clear jaws first (jaw_opening_m), "
                                             "then nearest first with depths, else best score");
   c.param<std::string>("target_frame", "base_link", "frame of the targets (the arm's base frame)")
@@ -47,6 +49,11 @@ Contract DetectionsToGrasps::describe() {
   c.param<double>("width_margin", 0.01, "m added to the part's width for the opening").range(0, 1);
   c.param<double>("max_width", 0.16, "widest opening (OnRobot RG6: 160 mm); wider parts get no target").range(0, 10);
   c.param<double>("min_score", 0.0, "detections scored lower get no target").range(0, 1);
+  c.param<std::vector<double>>("head_known_in", std::vector<double>{},
+                               "areas x_min y_min x_max y_max (m, target_frame), 4 values each: a grasp in one of them "
+                               "needs its head told (head_confidence > 0), else no target - on an intermediate "
+                               "station the head decides which way the part is turned and placed; empty: off")
+      .check<std::vector<double>>([](const std::vector<double>& v) { return v.size() % 4 == 0; }, "needs 4 values per area");
   c.param<double>("jaw_opening_m", 0.0,
                   "the gripper's smallest opening at the pick, m (it opens to at least the part's width + "
                   "jaw_margin_m); > 0: a part with another detection in what the jaws sweep "
@@ -99,6 +106,11 @@ void DetectionsToGrasps::start(NodeContext& ctx) {
   grasp_.width_margin = p.get<double>("width_margin");
   grasp_.max_width = p.get<double>("max_width");
   min_score_ = p.get<double>("min_score");
+  head_known_in_ = p.get<std::vector<double>>("head_known_in");
+  for (std::size_t k = 0; k + 3 < head_known_in_.size(); k += 4)
+    if (!(head_known_in_[k] < head_known_in_[k + 2] && head_known_in_[k + 1] < head_known_in_[k + 3]))
+      throw std::invalid_argument("parameter 'head_known_in': area " + std::to_string(k / 4) +
+                                  " needs x_min < x_max and y_min < y_max");
   grip_.jaws.opening = p.get<double>("jaw_opening_m");
   grip_.jaws.margin = p.get<double>("jaw_margin_m");
   skip_blocked_ = p.get<std::string>("blocked") == "skip";
@@ -124,6 +136,12 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
   const std::vector<double>* depth = ctx.has("depth") ? &ctx.in<std::vector<double>>("depth") : nullptr;
   if (depth && depth->size() != dets.items.size())
     throw std::invalid_argument("input 'depth' has " + std::to_string(depth->size()) + " values for " +
+                                std::to_string(dets.items.size()) + " detections: both must come from one frame");
+  const std::vector<double>* head = ctx.has("head_confidence") ? &ctx.in<std::vector<double>>("head_confidence") : nullptr;
+  if (!head_known_in_.empty() && !head)
+    throw std::invalid_argument("parameter 'head_known_in' needs input 'head_confidence' (head_tail.confidence)");
+  if (head && head->size() != dets.items.size())
+    throw std::invalid_argument("input 'head_confidence' has " + std::to_string(head->size()) + " values for " +
                                 std::to_string(dets.items.size()) + " detections: both must come from one frame");
   if (!img.camera || !img.camera->valid())
     throw std::invalid_argument("input 'image' has no CameraModel: calibrate the camera (docs/calibration.md) or give "
@@ -171,6 +189,12 @@ void DetectionsToGrasps::process(NodeContext& ctx) {
       note(i, d, g.failure == PartGrasp::Failure::NoOrientation ? "no orientation"
                  : g.failure == PartGrasp::Failure::TooWide   ? "too wide"
                                                               : "its ray misses the surface");
+      continue;
+    }
+    if (head && !((*head)[i] > 0) && in_areas(head_known_in_, g.target->pose.translation())) {
+      if (log_.first("head unknown " + d.label))
+        ctx.log(LogLevel::Info, "a '" + d.label + "' in head_known_in whose head is not told: not picked from such a frame");
+      note(i, d, "head unknown");
       continue;
     }
     const bool jaws = c.blocked, inside = c.inside, slid = c.slid;

@@ -22,6 +22,7 @@ class DetectionsToGrasps : public Node {
   std::string target_frame_, camera_frame_;
   PartGraspParams grasp_;
   double min_score_ = 0;
+  std::vector<double> head_known_in_;  // areas, 4 values each
   bool skip_blocked_ = false;
   GripParams grip_;  // the jaws, keep_in and the grip's place along the part
   OnceLog log_;

@@ -252,6 +252,18 @@ std::vector<double> grip_shifts_px(const Detection& d, double max_px, double ste
   return out;
 }
 
+namespace {
+bool in_area(const std::vector<double>& areas, std::size_t k, const Eigen::Vector3d& q) {
+  return q.x() >= areas[k] && q.x() <= areas[k + 2] && q.y() >= areas[k + 1] && q.y() <= areas[k + 3];
+}
+}  // namespace
+
+bool in_areas(const std::vector<double>& areas, const Eigen::Vector3d& p) {
+  for (std::size_t k = 0; k + 3 < areas.size(); k += 4)
+    if (in_area(areas, k, p)) return true;
+  return false;
+}
+
 // The corners of the jaws' sweep (jaw_length_m along the part, the opening and both jaws across)
 // in target_frame, all inside one keep_in area.
 bool jaws_inside(const GraspTarget& t, const std::vector<double>& areas, const JawParams& jaws) {
@@ -260,10 +272,7 @@ bool jaws_inside(const GraspTarget& t, const std::vector<double>& areas, const J
   for (std::size_t k = 0; k + 3 < areas.size(); k += 4) {
     bool in = true;
     for (const double sa : {-a, a})
-      for (const double sb : {-b, b}) {
-        const Eigen::Vector3d q = c + sa * x + sb * y;
-        in = in && q.x() >= areas[k] && q.x() <= areas[k + 2] && q.y() >= areas[k + 1] && q.y() <= areas[k + 3];
-      }
+      for (const double sb : {-b, b}) in = in && in_area(areas, k, c + sa * x + sb * y);
     if (in) return true;
   }
   return false;

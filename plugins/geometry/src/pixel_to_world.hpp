@@ -111,6 +111,8 @@ cv::Point2f point_from_head(const Detection& d, double from_head_px);
 // Whether the corners of that sweep (target frame) all lie in one of `areas` (x_min, y_min, x_max,
 // y_max each).
 bool jaws_inside(const GraspTarget& t, const std::vector<double>& areas, const JawParams& jaws);
+// p's x, y inside one of `areas` (x_min y_min x_max y_max each).
+bool in_areas(const std::vector<double>& areas, const Eigen::Vector3d& p);
 
 // Where detections_to_grasps closes the jaws on part i (shared with the binpick bench's plain loop):
 // the places tried, in order, are `from_head` (per class) back from its head end (point_from_head)

@@ -104,7 +104,7 @@ std::string fmt(double v) {
 }
 
 using Run = graspflow::geometry::testing::GraphRun;
-Run run(bool with_depth, const std::vector<std::string>& overrides = {}) {
+Run run(bool with_depth, const std::vector<std::string>& overrides = {}, const std::string& extra_edge = "") {
   g_out.clear();
   const Eigen::Quaterniond q(base_T_optical().linear());
   std::string yaml = R"(
@@ -119,6 +119,7 @@ edges:
   - grasps.targets -> probe.targets
 )";
   if (with_depth) yaml += "  - src.depth -> grasps.depth\n";
+  if (!extra_edge.empty()) yaml += "  - " + extra_edge + "\n";
   yaml += "frames:\n  - {parent: base_link, child: wrist_optical, translation: [0.6, -0.25, 0.61], quaternion: [" +
           fmt(q.x()) + ", " + fmt(q.y()) + ", " + fmt(q.z()) + ", " + fmt(q.w()) + "]}\n";  // x y z w
   return graspflow::geometry::testing::run_test_graph(
@@ -401,6 +402,43 @@ TEST(DetectionsToGrasps, PartsWithoutOrientationOrTooWideGetNoTarget) {
   bool said = false;
   for (const auto& l : r.logs) said |= l.find("without an orientation") != std::string::npos;
   EXPECT_TRUE(said);
+}
+
+// On the station (head_known_in) a part whose head head_tail did not tell gets no target: the
+// strategy would turn it by a guess. Elsewhere it is picked as before. (The source's `depth`
+// port carries the head confidences here.)
+TEST(DetectionsToGrasps, AnUnknownHeadInHeadKnownInGetsNoTarget) {
+  const auto K = wrist(false);
+  const Eigen::Vector3d on_station(0.62, -0.22, 0.014), in_bin(0.55, -0.30, 0.014);
+  const std::string edge = "src.depth -> grasps.head_confidence";
+  const std::string area = "grasps.head_known_in=[0.60, -0.24, 0.64, -0.20]";
+  for (const double confidence : {0.0, 0.4}) {
+    prepare(K, {screw(K, on_station, 0.3), screw(K, in_bin, 1.0)}, {confidence, 0.0});
+    const auto r = run(false, {area}, edge);
+    ASSERT_TRUE(r.result.ok) << r.result.error;
+    ASSERT_EQ(g_out.size(), 1u);
+    bool station = false, bin = false;
+    for (const auto& t : g_out[0].targets) {
+      station |= (t.pose.translation() - on_station).norm() < 2e-3;
+      bin |= (t.pose.translation() - in_bin).norm() < 2e-3;
+    }
+    EXPECT_EQ(station, confidence > 0) << confidence;
+    EXPECT_TRUE(bin) << "outside head_known_in the head is not needed";
+    bool said = false;
+    for (const auto& l : r.logs) said |= l.find("whose head is not told") != std::string::npos;
+    EXPECT_EQ(said, confidence == 0);
+  }
+  // The areas without the confidences, or malformed: clear errors.
+  prepare(K, {screw(K, on_station, 0.3)});
+  auto r = run(false, {area});
+  EXPECT_FALSE(r.result.ok);
+  EXPECT_NE(r.result.error.find("'head_known_in' needs input 'head_confidence'"), std::string::npos) << r.result.error;
+  prepare(K, {screw(K, on_station, 0.3)}, {0.5, 0.5});
+  r = run(false, {area}, edge);
+  EXPECT_FALSE(r.result.ok);
+  EXPECT_NE(r.result.error.find("'head_confidence' has 2 values for 1 detections"), std::string::npos) << r.result.error;
+  r = run(false, {"grasps.head_known_in=[0.64, -0.24, 0.60, -0.20]"}, edge);
+  EXPECT_FALSE(r.result.ok);
 }
 
 TEST(DetectionsToGrasps, BadInputNamesThePort) {

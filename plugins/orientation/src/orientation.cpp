@@ -287,7 +287,7 @@ double median_angle(const std::vector<Line>& lines) {
 // ---- axis and picking point -----------------------------------------------------------------
 
 Axis axis_and_picking_point(const std::vector<Line>& lines, double angle_deg, const cv::Rect2d& box, PickingPoint mode,
-                            const std::vector<cv::Point>& edge_px) {
+                            const std::vector<cv::Point>& edge_px, double part_width_px) {
   if (lines.empty()) throw std::invalid_argument("axis_and_picking_point: no lines");
   Axis ax;
   ax.angle_deg = wrap_axis_deg(angle_deg);
@@ -310,7 +310,9 @@ Axis axis_and_picking_point(const std::vector<Line>& lines, double angle_deg, co
   // The inner 80 % of the lines' extent: the end faces (a screw's head) lie across the axis.
   const double margin = 0.1 * (t_hi - t_lo);
   std::vector<double> across;
-  const double reach = 0.25 * w / static_cast<double>(lines.size());
+  // The other flank lies a part's width away: a wide part (the lighter) kept by one flank line
+  // would otherwise have its axis on that flank, and its ends the flank's one shade.
+  const double reach = std::max(0.25 * w / static_cast<double>(lines.size()), part_width_px);
   for (const auto& p : edge_px) {
     const cv::Point2d q = cv::Point2d(p) - c;
     const double t = q.dot(u), s = q.dot(n);
@@ -372,7 +374,7 @@ Orientation estimate_orientation(const cv::Mat& gray, const cv::Rect2d& box, con
     std::vector<cv::Point> px;
     cv::findNonZero(edges, px);
     for (auto& q : px) q += roi.tl();
-    o.axis = axis_and_picking_point(kept, angle, box, p.picking, px);
+    o.axis = axis_and_picking_point(kept, angle, box, p.picking, px, p.part_width_px);
     return o;
   }
   return o;

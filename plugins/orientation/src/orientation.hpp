@@ -122,10 +122,11 @@ struct Axis {
 // keeps only one flank of a shank, whose midpoint lies half a width off the axis; so where edge
 // pixels are given, the axis runs midway between the 5th and 95th percentile of the across offsets
 // of the edge pixels beside the lines (within the inner 80 % of their along-extent, and within a quarter of their
-// mean length of them), and across_px is that band's width. Without edge pixels the lines alone
-// decide. `lines` must not be empty.
+// mean length of them, or `part_width_px` where that is more), and across_px is that band's width. Without edge
+// pixels the lines alone decide. `lines` must not be empty.
 Axis axis_and_picking_point(const std::vector<Line>& lines, double angle_deg, const cv::Rect2d& box,
-                            PickingPoint mode = PickingPoint::Lines, const std::vector<cv::Point>& edge_px = {});
+                            PickingPoint mode = PickingPoint::Lines, const std::vector<cv::Point>& edge_px = {},
+                            double part_width_px = 0);
 
 // The axis angle, folded to [0, 90] degrees, of a straight part `part_width_px` wide whose
 // axis-aligned box is `box`: a part of length l at angle t has the box l|cos t| + w|sin t| by
@@ -144,6 +145,8 @@ struct OrientationParams {
   // rarely fits the box's shape. Then the next-strongest direction is tried (up to 3); none
   // fits: no angle. 0: the strongest direction, as [UR10e-binpick] §3.6.
   double box_fit_deg = 0;
+  // The part's widest extent across its axis, px: for box_fit_deg, and the reach of the across
+  // band of axis_and_picking_point (0: a quarter of the lines' length only).
   double part_width_px = 0;
   cv::Rect2d fit_box;  // empty: the box searched
 };
