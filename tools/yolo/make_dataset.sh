@@ -3,18 +3,24 @@
 # letterboxes them for tools/yolo/train.py.
 #
 #   tools/yolo/make_dataset.sh OUT_DIR            (run from anywhere; paths are the repo's)
-#   TRAIN_N=1200 TEST_N=150 JOBS=2 tools/yolo/make_dataset.sh OUT_DIR
+#   TRAIN_N=1200 STATION_N=100 TEST_N=150 TEST_STATION_N=20 JOBS=2 tools/yolo/make_dataset.sh OUT_DIR
 #
-# OUT_DIR/train/sK  shard K of the training frames, seeds 1 .. TRAIN_N (frame i of the set: seed 1 + i)
-# OUT_DIR/test      TEST_N held-out frames, seeds 1000001 .. (never overlapping the training seeds)
+# OUT_DIR/train/sK      shard K of the bin frames, seeds 1 .. TRAIN_N (frame i of the set: seed 1 + i)
+# OUT_DIR/train/st_P    STATION_N station frames with part P alone on the station, seeds 2000001 .. (screw),
+#                       3000001 .. (lighter), 4000001 .. (marker)
+# OUT_DIR/test          TEST_N held-out bin frames, seeds 1000001 .. (never overlapping the training seeds)
+# OUT_DIR/test_station  TEST_STATION_N held-out station frames per part, seeds 5000001 .., 6000001 .., 7000001 ..
+#                       (frame stems numbered on across the parts)
 # each with the tool's NNNNNN.png/.txt/.obb.txt/.json + classes.txt, and letterbox320.u8/.txt, the
-# 320x320 letterboxed pixels made by letterbox.cpp (the same OpenCV calls the detector runs).
-# Shards exist only so that JOBS renderers run side by side; the set is the same for any JOBS
-# as long as TRAIN_N / JOBS splits the same seeds (seed ranges are printed).
+# 320x320 letterboxed pixels made by letterbox.cpp (the same calls the detector runs). Shards exist
+# only so that JOBS renderers run side by side; the set is the same for any JOBS as long as
+# TRAIN_N / JOBS splits the same seeds (seed ranges are printed).
 set -euo pipefail
 OUT=${1:?usage: make_dataset.sh OUT_DIR}
 TRAIN_N=${TRAIN_N:-1200}
+STATION_N=${STATION_N:-100}
 TEST_N=${TEST_N:-150}
+TEST_STATION_N=${TEST_STATION_N:-20}
 JOBS=${JOBS:-2}
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(cd "$HERE/../.." && pwd)
@@ -22,53 +28,86 @@ SIM=${SIM:-$ROOT/build/bin/graspflow_sim_dataset}
 mkdir -p "$OUT/bin"
 OUT=$(cd "$OUT" && pwd)
 
-# The cell's wrist camera at the arm's initial ("shot") pose, as graphs/sim_binpick_eye_in_hand.yaml
-# runs it. Randomisation, why each:
+# The cell's wrist camera at graphs/binpick_ur10e.yaml's shot poses (station_pick's bin_shot_tcp and
+# station_shot_tcp, the TCP 0.225 m from the flange as in graphs/binpick_ur10e/arm_sim.yaml): the
+# camera over the bin's and over the station's centre. Randomisation, why each:
 #   --pose-jitter 0.06  parts anywhere over the bin floor (+-6 cm around the scene's draw; more
-#                       pushes them into the walls, where the physics is unstable)
+#                       pushes them into the walls, where the physics is unstable); on the station
+#                       0.04 around its centre (the part stays on the 16 cm plate)
 #   --yaw-jitter 180    every orientation: the parts lie at random in a real bin
 #   --light-jitter 0.3, --texture-jitter 0.2   [UR10e-binpick] §3.5's rule 2 (variable lighting) and
 #                       robustness to the real parts' colours
 #   --noise 2           a little sensor noise (grey levels), so the net does not key on clean edges
 #   --settle 0.5        0.5 s of physics before the picture: parts come to rest, touching or stacked
+# The bin frames leave the parts free to overlap (no world.keep_apart): a bin being emptied has
+# parts lying on each other. A frame whose physics blew up is drawn again by the tool.
 COMMON=(--scene "$ROOT/plugins/sim/scenes/binpick_ur10e.xml" --node sim_mono_camera --camera eye_in_hand
-        --encoding bgr8 --pose-jitter 0.06 --yaw-jitter 180 --light-jitter 0.3 --texture-jitter 0.2
-        --noise 2 --settle 0.5)
+        --encoding bgr8 --yaw-jitter 180 --light-jitter 0.3 --texture-jitter 0.2 --noise 2 --settle 0.5
+        --arm ur10e --tcp-offset 0.225)
+BIN=(--pose-jitter 0.06 --shot-tcp 0.525 -0.25 0.635 0)
+STATION=(--pose-jitter 0.04 --shot-tcp 0.525 0.12 0.635 0)
+PARTS=(screw_0 lighter marker)
 
-render() {  # render DIR SEED COUNT
-  mkdir -p "$1"
-  "$SIM" "${COMMON[@]}" --seed "$2" --count "$3" --out "$1" > "$1/render.log" 2>&1 || { tail -5 "$1/render.log"; return 1; }
+render() {  # render DIR SEED COUNT ARGS...
+  local dir=$1 seed=$2 n=$3; shift 3
+  mkdir -p "$dir"
+  "$SIM" "${COMMON[@]}" "$@" --seed "$seed" --count "$n" --out "$dir" > "$dir/render.log" 2>&1 || { tail -5 "$dir/render.log"; return 1; }
+}
+station() {  # station DIR SEED COUNT PART
+  render "$1" "$2" "$3" "${STATION[@]}" --set "world.place=['$4 0.6 0.12']"
+}
+# Runs the queued commands JOBS at a time; fails when one of them failed.
+queue=()
+run_queue() {
+  local running=0 failed=0
+  for cmd in "${queue[@]}"; do
+    if (( running >= JOBS )); then wait -n || failed=1; running=$((running - 1)); fi
+    eval "$cmd" & running=$((running + 1))
+  done
+  while (( running > 0 )); do wait -n || failed=1; running=$((running - 1)); done
+  queue=()
+  return $failed
 }
 
-t0=$(date +%s.%N); t1=$t0
-if [[ -z ${SKIP_RENDER:-} ]]; then   # SKIP_RENDER=1: only redo the filtering and letterboxing
-echo "rendering $TRAIN_N training frames (seeds 1..$TRAIN_N, $JOBS shards) and $TEST_N test frames (seeds 1000001..)"
-pids=()
+t0=$(date +%s.%N)
+if [[ -z ${SKIP_RENDER:-} ]]; then   # SKIP_RENDER=1: only redo the letterboxing
+echo "rendering $TRAIN_N bin + 3 x $STATION_N station training frames, $TEST_N bin + 3 x $TEST_STATION_N station test frames"
 per=$(( (TRAIN_N + JOBS - 1) / JOBS ))
 for ((k = 0; k < JOBS; ++k)); do
   first=$(( k * per ))
   n=$(( TRAIN_N - first < per ? TRAIN_N - first : per ))
   (( n > 0 )) || continue
   echo "  train/s$k: seeds $(( 1 + first ))..$(( first + n ))"
-  render "$OUT/train/s$k" $(( 1 + first )) "$n" & pids+=($!)
+  queue+=("render '$OUT/train/s$k' $(( 1 + first )) $n \"\${BIN[@]}\"")
 done
-for p in "${pids[@]}"; do wait "$p"; done
-t1=$(date +%s.%N)
-render "$OUT/test" 1000001 "$TEST_N"
+for k in 0 1 2; do
+  queue+=("station '$OUT/train/st_${PARTS[k]}' $(( (k + 2) * 1000000 + 1 )) $STATION_N ${PARTS[k]}")
+  queue+=("station '$OUT/test_station/p$k' $(( (k + 5) * 1000000 + 1 )) $TEST_STATION_N ${PARTS[k]}")
+done
+queue+=("render '$OUT/test' 1000001 $TEST_N \"\${BIN[@]}\"")
+run_queue
+# One flat held-out station folder (graspflow yolo-detect and eval-detections read one folder).
+i=0
+for k in 0 1 2; do
+  for f in "$OUT/test_station/p$k"/[0-9]*.png; do
+    stem=$(printf %06d $i); i=$((i + 1))
+    for ext in png txt obb.txt json; do mv "${f%.png}.$ext" "$OUT/test_station/$stem.$ext"; done
+  done
+  mv "$OUT/test_station/p$k/classes.txt" "$OUT/test_station/classes.txt"; mv "$OUT/test_station/p$k/render.log" "$OUT/test_station/render_p$k.log"
+  rmdir "$OUT/test_station/p$k"
+done
 fi
-t2=$(date +%s.%N)
-
-# Frames whose simulation blew up and was reset (black, camera off the shot pose) are set aside.
-/usr/bin/python3 "$HERE/filter_frames.py" "$OUT"/train/s* "$OUT/test"
+t1=$(date +%s.%N)
 
 # One-line build of the letterbox helper against the system OpenCV (as check_onnx.cpp).
 g++ -O2 -std=c++17 "$HERE/letterbox.cpp" -o "$OUT/bin/letterbox" $(pkg-config --cflags --libs opencv4)
-for d in "$OUT"/train/s* "$OUT/test"; do
+for d in "$OUT"/train/* "$OUT/test" "$OUT/test_station"; do
   "$OUT/bin/letterbox" 320 "$d/letterbox320.u8" "$d"/[0-9]*.png > "$d/letterbox320.txt"
 done
-t3=$(date +%s.%N)
-awk -v a="$t0" -v b="$t1" -v c="$t2" -v d="$t3" -v n="$TRAIN_N" -v m="$TEST_N" -v j="$JOBS" 'BEGIN {
-  printf "timing: train %d frames %.1f s (%d jobs, %.2f s/frame/job), test %d frames %.1f s (%.2f s/frame), filter + letterbox %.1f s\n",
-         n, b - a, j, (b - a) * j / n, m, c - b, (c - b) / m, d - c }'
-cmp -s "$OUT/test/classes.txt" "$OUT/train/s0/classes.txt" || { echo "classes differ between sets"; exit 1; }
+t2=$(date +%s.%N)
+awk -v a="$t0" -v b="$t1" -v c="$t2" 'BEGIN { printf "timing: rendering %.1f s, letterbox %.1f s\n", b - a, c - b }'
+grep -h "drawn again" "$OUT"/train/*/render.log "$OUT"/test/render.log "$OUT"/test_station/render_p*.log | sed 's/^/  /'
+for d in "$OUT"/train/* "$OUT/test_station"; do
+  cmp -s "$OUT/test/classes.txt" "$d/classes.txt" || { echo "classes differ between $OUT/test and $d"; exit 1; }
+done
 echo "classes: $(paste -sd' ' "$OUT/test/classes.txt")"

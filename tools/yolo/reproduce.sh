@@ -16,11 +16,11 @@ mkdir -p "$MODELS" "$WORK"
 SECONDS=0
 "$HERE/make_dataset.sh" "$DATA"
 echo "dataset: ${SECONDS} s"; SECONDS=0
-nice -n 5 /usr/bin/python3 "$HERE/train.py" --data "$DATA" --work "$WORK" --minutes "${MINUTES:-35}" ${ITERS:+--iters "$ITERS"} \
+nice -n 5 /usr/bin/python3 "$HERE/train.py" --data "$DATA" --work "$WORK" --minutes "${MINUTES:-45}" ${ITERS:+--iters "$ITERS"} \
   --export "$MODELS/binpick_yolo.onnx" --names "$MODELS/binpick.names" --detections "$WORK/detections"
 echo "training + export + PyTorch evaluation: ${SECONDS} s"; SECONDS=0
 g++ -O2 -std=c++17 "$HERE/check_onnx.cpp" -o "$WORK/check_onnx" $(pkg-config --cflags --libs opencv4)
-# train.py's reference output is of the first held-out frame that survived filter_frames.py
+# train.py writes its reference output for the first held-out frame
 "$WORK/check_onnx" "$MODELS/binpick_yolo.onnx" "$(head -1 "$DATA/test/letterbox320.txt" | cut -d' ' -f1)" "$WORK/reference_output.f32"
 WORK=$WORK "$HERE/evaluate.sh" "$DATA" "$MODELS/binpick_yolo.onnx" "$MODELS/binpick.names" "$WORK/eval"
 echo "check + evaluation: ${SECONDS} s"

@@ -7,7 +7,7 @@ from scratch on CPU on images rendered by the project's simulator (tools/yolo/ma
 
 Runs under Debian's /usr/bin/python3 with python3-torch (1.13, CPU) and numpy; nothing else.
 
-  /usr/bin/python3 tools/yolo/train.py --data DIR --minutes 35 --export M.onnx --names M.names
+  /usr/bin/python3 tools/yolo/train.py --data DIR --minutes 45 --export M.onnx --names M.names
   /usr/bin/python3 tools/yolo/train.py --smoke --export /tmp/smoke.onnx          (CI, < 2 min)
   /usr/bin/python3 tools/yolo/train.py --eval --data DIR --checkpoint C.pt --detections OUT
 

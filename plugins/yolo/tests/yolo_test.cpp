@@ -202,8 +202,9 @@ TEST(Yolo, TheNodeDetectsAndRejectsEmptyImages) {
 
 #ifdef YOLO_SIM_DATASET_TOOL
 // The shipped bin-picking detector (models/, trained by tools/yolo) on three frames of the cell's
-// wrist camera rendered here with seeds outside its training and test sets: it finds the labelled
-// parts (IoU >= 0.5) with their classes.
+// wrist camera at the cell's bin shot pose, rendered here with seeds outside its training and test
+// sets (tools/yolo/make_dataset.sh: up to 7000020): it finds the labelled parts (IoU >= 0.5) with
+// their classes.
 TEST(Yolo, TheShippedBinPickingModelFindsTheRenderedParts) {
   const fs::path model = fs::path(YOLO_MODELS_DIR) / "binpick_yolo.onnx";
   if (!fs::exists(model)) GTEST_SKIP() << model << " is not shipped in this tree";
@@ -211,7 +212,8 @@ TEST(Yolo, TheShippedBinPickingModelFindsTheRenderedParts) {
   // Without LeakSanitizer's exit-time check in sanitizer builds: the dataset tool's tracer crash
   // at exit (setup.sh sanitize) is not this test's subject.
   const std::string cmd = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 " + std::string(YOLO_SIM_DATASET_TOOL) + " --scene '" GRASPFLOW_SOURCE_DIR "/plugins/sim/scenes/binpick_ur10e.xml'" +
-                          " --node sim_mono_camera --camera eye_in_hand --encoding bgr8 --count 3 --seed 2000002 --yaw-jitter 180"
+                          " --node sim_mono_camera --camera eye_in_hand --encoding bgr8 --count 3 --seed 9000001 --yaw-jitter 180"
+                          " --arm ur10e --tcp-offset 0.225 --shot-tcp 0.525 -0.25 0.635 0"
                           " --pose-jitter 0.03 --settle 0.3 --plugin-path '" GRASPFLOW_PLUGIN_DIR "' --out '" + d.string() +
                           "' > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
