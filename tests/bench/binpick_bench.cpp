@@ -212,6 +212,8 @@ class PlainChain {
     lengths_m_ = p.get<std::vector<double>>("object_lengths_m"), margin_px_ = p.get<double>("box_margin_px");
     pixel_size_ = p.get<double>("pixel_size"), distance_m_ = p.get<double>("distance_m");
     fixed_min_px_ = p.get<double>("min_line_length_px");
+    orient_.box_fit_deg = p.get<double>("box_fit_deg");
+    widths_m_ = p.get<std::vector<double>>("object_widths_m");
     const gf::Params& h = node_of(g, "headtail").params;
     head_.canny = read_canny(h);
     head_.mode = h.get<std::string>("count") == "edge_pixels" ? ori::CountMode::EdgePixels : ori::CountMode::Lines;
@@ -260,11 +262,17 @@ class PlainChain {
       for (auto& d : dets.items) {
         d.rotated = cv::RotatedRect();
         ori::OrientationParams p = orient_;
-        const double length = d.class_id >= 0 && std::size_t(d.class_id) < lengths_m_.size() ? lengths_m_[std::size_t(d.class_id)]
-                                                                                              : length_m_;
-        p.hough.min_length_px = fixed_min_px_ > 0    ? fixed_min_px_
-                                : pixel_size_ > 0 ? ori::min_line_length_px(length, pixel_size_, distance_m_, factor_)
-                                                  : ori::min_line_length_px_from_focal(length, 0.5 * (cam.fx + cam.fy), distance_m_, factor_);
+        const auto of_class = [&](const std::vector<double>& v, double otherwise) {
+          return d.class_id >= 0 && std::size_t(d.class_id) < v.size() ? v[std::size_t(d.class_id)] : otherwise;
+        };
+        // Eq. 4.2's scale, px per metre of the part (the node's px_per_m without a depth input).
+        const double scale = pixel_size_ > 0 ? ori::min_line_length_px(1.0, pixel_size_, distance_m_, 1.0)
+                                             : ori::min_line_length_px_from_focal(1.0, 0.5 * (cam.fx + cam.fy), distance_m_, 1.0);
+        p.hough.min_length_px = fixed_min_px_ > 0 ? fixed_min_px_ : factor_ * of_class(lengths_m_, length_m_) * scale;
+        if (fixed_min_px_ <= 0) {
+          p.part_width_px = of_class(widths_m_, 0.0) * scale;
+          p.fit_box = d.box;
+        }
         const ori::Orientation o = ori::estimate_orientation(src, ori::search_box(d, margin_px_, src.size()), p);
         if (!o.found) continue;
         ++out.oriented;
@@ -314,7 +322,7 @@ class PlainChain {
   std::unique_ptr<gf::yolo::Detector> detector_;
   ori::OrientationParams orient_;
   double length_m_ = 0, factor_ = 0.7, pixel_size_ = 0, distance_m_ = 0.5, fixed_min_px_ = 0, margin_px_ = 0;
-  std::vector<double> lengths_m_;
+  std::vector<double> lengths_m_, widths_m_;
   ori::HeadTailParams head_;
   std::vector<std::string> head_busier_, head_darker_, head_brighter_;
   double shade_end_ = 0.15, shade_min_ = 8;
