@@ -2,8 +2,9 @@ graph: binpick_ur10e
 description: UR10e + OnRobot RG6 with a wrist camera picks the parts from the bin one by one - YOLO, Canny + Hough orientation, picking point on the bin floor, intermediate station, re-detection, head down into the pattern ([UR10e-binpick] §6)
 # graspflow run graphs/binpick_ur10e.yaml --stats             one bin, the parts as the scene has them
 # graspflow run graphs/binpick_ur10e.yaml --set seed=3 --set pose_jitter=0.03 --set yaw_jitter=180
-args: {seed: 0, pose_jitter: 0.0, yaw_jitter: 0.0, fps: 5, mode: station}
-include: [binpick_ur10e/cell.yaml, binpick_ur10e/perception.yaml, binpick_ur10e/arm_sim.yaml]
+# graspflow run graphs/binpick_ur10e.yaml --set depth=two_shot --set pick.two_shot=true   the two-shot variant
+args: {seed: 0, pose_jitter: 0.0, yaw_jitter: 0.0, fps: 5, mode: station, depth: floor}
+include: [binpick_ur10e/cell.yaml, binpick_ur10e/perception.yaml, binpick_ur10e/arm_sim.yaml, "binpick_ur10e/depth_${depth}.yaml"]
 resources:
   # The shot poses put the wrist camera (75 mm along the flange's x) over the bin's and the
   # station's centre, not the flange: from the arm model's shot pose 6 cm of the bin were out of

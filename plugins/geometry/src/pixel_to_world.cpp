@@ -102,7 +102,9 @@ PartGrasp part_grasp(const Detection& d, std::size_t index, const CameraModel& K
     // `height` lower, on the same ray (the picking point is the axis's image).
     const cv::Point2d u = undistort_pixel(K, px);
     const Eigen::Vector3d top = target_T_camera * K.unproject(u.x, u.y, depth);
-    centre = pixel_on_plane(K, px, top.z() - height, target_T_camera);
+    // Nothing lies below the surface: a depth that would put the axis lower than a part lying on
+    // it is the measurement's error (a few mm at 85 cm), and the jaws would come down on the floor.
+    centre = pixel_on_plane(K, px, std::max(top.z() - height, p.surface_z + height), target_T_camera);
   } else {
     centre = pixel_on_plane(K, px, p.surface_z + height, target_T_camera);
   }

@@ -191,6 +191,13 @@ TEST(DetectionsToGrasps, MeasuredDepthsPlaceThePartAndTheNearestComesFirst) {
   ASSERT_TRUE(run(true).result.ok);
   ASSERT_EQ(g_out.at(0).targets.size(), 1u);
   EXPECT_NEAR(g_out[0].targets[0].pose.translation().z(), 0.014, 1e-9);
+  // A depth 6 mm too deep (below the floor): the grasp stays at the height of a part lying on the
+  // surface, on the picking point's ray, not in the floor.
+  const Eigen::Vector3d on_floor(0.62, -0.22, 0.014);
+  prepare(K, {screw(K, on_floor, 0.0)}, {0.61 - (0.014 + 0.004) + 0.006});
+  ASSERT_TRUE(run(true).result.ok);
+  ASSERT_EQ(g_out.at(0).targets.size(), 1u);
+  EXPECT_LT((g_out[0].targets[0].pose.translation() - on_floor).norm(), 2e-4);
 }
 
 // Two screws side by side 12 mm apart (a 40 mm opening closes on both) and one alone: with jaw_opening_m the one alone comes first, the pair after it; without, the order

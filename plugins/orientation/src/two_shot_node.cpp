@@ -25,8 +25,8 @@ Contract TwoShotDepthNode::describe() {
   c.input<Detections>("detections",
                       "the frame's items (canny_hough_orientation: rotated.center = the picking point, needed by "
                       "method picking_point)");
-  c.primary_output<Detections>("detections", "the current frame's items, unchanged");
-  c.output<std::vector<double>>("depth",
+  c.output<Detections>("detections", "the current frame's items, unchanged");
+  c.primary_output<std::vector<double>>("depth",
                                 "one per item, in order: metres along the camera's optical axis; NaN when the frame "
                                 "has no partner shot, the item no pair or too few matches");
   c.param<double>("baseline_m", 0.06, "the move between the two shots, m (§4.1.1: 6 cm along the robot's y)")
