@@ -483,7 +483,14 @@ edges: [src.value -> a.in, a.out -> b.in, b.out -> rec.in]
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(metric(r, "value").count, 3000);
   const long invocations = 4 * 3000;
-  // Release: ~25; under TSan (slower locks, so contention) ~2 200; waking on every pick: ~10 000.
+  std::printf("%ld voluntary context switches for %ld invocations\n", used, invocations);
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // The sanitizers' runtimes change the count with the machine (on one 2-core machine 4 500-8 000
+  // under ASan and TSan, with node tasks of 0.01 ms; under 3 000 on another): the bound is checked
+  // in the Release build, the sanitizers check the same run for memory errors and races.
+  GTEST_SKIP() << "the context-switch bound is checked in the Release build";
+#endif
+  // Release: ~25; waking on every pick: ~10 000.
   EXPECT_LT(used, invocations / 4) << used << " voluntary context switches for " << invocations << " invocations";
 }
 
