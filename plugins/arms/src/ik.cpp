@@ -40,6 +40,27 @@ double wrap_angle(double a) {
   return a - kPi;
 }
 
+
+Eigen::Isometry3d tool_pose(const Eigen::Vector3d& p, const Eigen::Vector3d& z, const Eigen::Vector3d& x) {
+  const Eigen::Vector3d zn = z.normalized();
+  const Eigen::Vector3d xn = (x - x.dot(zn) * zn).normalized();
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear().col(0) = xn;
+  t.linear().col(1) = zn.cross(xn);
+  t.linear().col(2) = zn;
+  t.translation() = p;
+  return t;
+}
+
+Eigen::Isometry3d downward_tool_pose(const std::vector<double>& xyz_yaw_deg) {
+  if (xyz_yaw_deg.size() != 4)
+    throw std::invalid_argument("a downward tool pose needs 4 values [x, y, z, yaw_deg], has " +
+                                std::to_string(xyz_yaw_deg.size()));
+  const double yaw = xyz_yaw_deg[3] * M_PI / 180;
+  return tool_pose({xyz_yaw_deg[0], xyz_yaw_deg[1], xyz_yaw_deg[2]}, -Eigen::Vector3d::UnitZ(),
+                   {std::cos(yaw), std::sin(yaw), 0});
+}
+
 double position_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return (a.translation() - b.translation()).norm();
 }

@@ -50,6 +50,12 @@ double wrap_angle(double a);
 std::string ik_number(double v);
 
 // Position (m) and rotation (rad) error between two poses.
+// A tool pose: position p, tool z along `z`, tool x along `x` (orthogonalised against z).
+Eigen::Isometry3d tool_pose(const Eigen::Vector3d& p, const Eigen::Vector3d& z, const Eigen::Vector3d& x);
+// The TCP at (x, y, z) pointing down, its x axis turned by yaw_deg about the base z: the
+// [x, y, z, yaw_deg] of station_pick's shot poses. Needs 4 values.
+Eigen::Isometry3d downward_tool_pose(const std::vector<double>& xyz_yaw_deg);
+
 double position_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);
 double rotation_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);
 

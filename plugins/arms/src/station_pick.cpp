@@ -18,16 +18,6 @@ std::string xyz(const Eigen::Vector3d& p) {
   return s.str();
 }
 
-// A tool pose at p with its z along `z` and its x along `x` (both unit, perpendicular).
-Eigen::Isometry3d tool_pose(const Eigen::Vector3d& p, const Eigen::Vector3d& z, const Eigen::Vector3d& x) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear().col(0) = x;
-  t.linear().col(1) = z.cross(x);
-  t.linear().col(2) = z;
-  t.translation() = p;
-  return t;
-}
-
 Eigen::Isometry3d raised(Eigen::Isometry3d t, const Eigen::Vector3d& by) {
   t.translation() += by;
   return t;
@@ -112,10 +102,7 @@ JointVector StationPick::resolve_shot(const ArmBackend& arm, const JointVector& 
   if (tcp.size() != 4)
     throw std::invalid_argument("station_pick: '" + name + "_tcp' needs 4 values [x, y, z, yaw_deg], has " +
                                 std::to_string(tcp.size()));
-  const double yaw = tcp[3] * M_PI / 180;
-  const Eigen::Isometry3d pose =
-      tool_pose({tcp[0], tcp[1], tcp[2]}, -Eigen::Vector3d::UnitZ(), {std::cos(yaw), std::sin(yaw), 0});
-  return reachable(arm, pose, seed, "'" + name + "_tcp'");
+  return reachable(arm, downward_tool_pose(tcp), seed, "'" + name + "_tcp'");
 }
 
 void StationPick::prepare(PickCell& cell) {

@@ -94,6 +94,16 @@ Contract DetectionsToGrasps::describe() {
   return c;
 }
 
+namespace {
+// Areas x_min y_min x_max y_max each: the minima below the maxima, else an error naming the parameter.
+void check_areas(const char* param, const std::vector<double>& areas) {
+  for (std::size_t k = 0; k + 3 < areas.size(); k += 4)
+    if (!(areas[k] < areas[k + 2] && areas[k + 1] < areas[k + 3]))
+      throw std::invalid_argument(std::string("parameter '") + param + "': area " + std::to_string(k / 4) +
+                                  " needs x_min < x_max and y_min < y_max");
+}
+}  // namespace
+
 void DetectionsToGrasps::start(NodeContext& ctx) {
   const auto& p = ctx.params();
   target_frame_ = p.get<std::string>("target_frame");
@@ -107,17 +117,12 @@ void DetectionsToGrasps::start(NodeContext& ctx) {
   grasp_.max_width = p.get<double>("max_width");
   min_score_ = p.get<double>("min_score");
   head_known_in_ = p.get<std::vector<double>>("head_known_in");
-  for (std::size_t k = 0; k + 3 < head_known_in_.size(); k += 4)
-    if (!(head_known_in_[k] < head_known_in_[k + 2] && head_known_in_[k + 1] < head_known_in_[k + 3]))
-      throw std::invalid_argument("parameter 'head_known_in': area " + std::to_string(k / 4) +
-                                  " needs x_min < x_max and y_min < y_max");
+  check_areas("head_known_in", head_known_in_);
   grip_.jaws.opening = p.get<double>("jaw_opening_m");
   grip_.jaws.margin = p.get<double>("jaw_margin_m");
   skip_blocked_ = p.get<std::string>("blocked") == "skip";
   grip_.keep_in = p.get<std::vector<double>>("keep_in");
-  for (std::size_t k = 0; k + 3 < grip_.keep_in.size(); k += 4)
-    if (!(grip_.keep_in[k] < grip_.keep_in[k + 2] && grip_.keep_in[k + 1] < grip_.keep_in[k + 3]))
-      throw std::invalid_argument("parameter 'keep_in': area " + std::to_string(k / 4) + " needs x_min < x_max and y_min < y_max");
+  check_areas("keep_in", grip_.keep_in);
   if (!grip_.keep_in.empty() && !(grip_.jaws.opening > 0))
     throw std::invalid_argument("parameter 'keep_in' needs 'jaw_opening_m' (the jaws' sweep it checks)");
   grip_.slide = p.get<double>("grip_slide_m");

@@ -90,15 +90,4 @@ double scripted_pick(Cell& c, const Pick& p, const Solver& solve, double* height
   return c.outcome(p.object, p.outcome_params);
 }
 
-Eigen::Isometry3d tool_pose(const Eigen::Vector3d& p, const Eigen::Vector3d& z, const Eigen::Vector3d& x) {
-  const Eigen::Vector3d zn = z.normalized();
-  const Eigen::Vector3d xn = (x - x.dot(zn) * zn).normalized();
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear().col(0) = xn;
-  T.linear().col(1) = zn.cross(xn);
-  T.linear().col(2) = zn;
-  T.translation() = p;
-  return T;
-}
-
 }  // namespace graspflow::arms::test

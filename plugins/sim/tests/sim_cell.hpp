@@ -73,7 +73,4 @@ inline IkResult numeric_ik(const RobotModel& model, const Eigen::Isometry3d& tcp
   return DlsIkSolver(model).nearest(tcp, seed);
 }
 
-// A tool pose: position p, tool z along `z`, tool x along `x` (orthogonalised).
-Eigen::Isometry3d tool_pose(const Eigen::Vector3d& p, const Eigen::Vector3d& z, const Eigen::Vector3d& x);
-
 }  // namespace graspflow::arms::test

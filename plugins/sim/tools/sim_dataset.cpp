@@ -85,12 +85,7 @@ std::vector<std::string> shot_joints(const std::string& model_name, double tcp_o
   arms::RobotModel model = arms::robot_by_name(model_name);
   model.tool = Eigen::Isometry3d::Identity();
   model.tool.translation().z() = tcp_offset;
-  const double yaw = tcp[3] * M_PI / 180;
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.linear().col(0) = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0);
-  pose.linear().col(2) = -Eigen::Vector3d::UnitZ();
-  pose.linear().col(1) = pose.linear().col(2).cross(pose.linear().col(0));
-  pose.translation() = Eigen::Vector3d(tcp[0], tcp[1], tcp[2]);
+  const Eigen::Isometry3d pose = arms::downward_tool_pose(tcp);
   const auto shot = model.poses.find("shot");
   const arms::JointVector seed = shot != model.poses.end() ? shot->second : arms::JointVector::Zero(int(model.dof()));
   const arms::IkResult r = arms::make_ik_solver(model)->nearest(pose, seed);
