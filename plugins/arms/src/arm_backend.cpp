@@ -1,6 +1,7 @@
 #include "arm_backend.hpp"
 
 #include <chrono>
+#include <cmath>
 
 namespace graspflow::arms {
 
@@ -23,13 +24,23 @@ ArmBackend::ArmBackend(MotionGuard guard, std::shared_ptr<const IkSolver> ik) : 
     throw std::invalid_argument("arm backend: the IK solver's model does not match the guard's");
 }
 
-void ArmBackend::execute(const JointTrajectory& traj) {
+void ArmBackend::execute(const JointTrajectory& traj, const ContactStop& contact) {
   guarded([&] {
+    if (contact.enabled() && !can_stop_at_contact())
+      throw GuardError("the " + name() + " arm cannot stop a motion at contact (a contact force was asked for)");
+    if (contact.force < 0 || !std::isfinite(contact.force)) throw GuardError("contact force must be finite and >= 0");
     const JointState s = joint_state();
     guard_.check_trajectory(traj, s.q);  // GuardError: nothing sent, backend not faulted
     if (traj.q.size() < 2) return;       // already there: nothing to send
-    send_trajectory(traj);
+    if (contact.enabled())
+      send_guarded_trajectory(traj, contact);
+    else
+      send_trajectory(traj);
   });
+}
+
+void ArmBackend::send_guarded_trajectory(const JointTrajectory&, const ContactStop&) {
+  throw GuardError("the " + name() + " arm cannot stop a motion at contact");
 }
 
 std::int64_t ArmBackend::system_now_ns() {
@@ -48,13 +59,14 @@ void ArmBackend::move_to(const JointVector& q, double speed_scale, double period
   execute(traj);
 }
 
-void ArmBackend::wait_motion(double timeout_s, const Interrupt& interrupt) {
+MotionEnd ArmBackend::wait_motion(double timeout_s, const Interrupt& interrupt) {
   bool done = true;
   guarded([&] { done = do_wait_motion(timeout_s, interrupt); });
   if (!done) {
     stop();
     throw MotionInterrupted(name() + " arm stopped mid-motion: the graph is stopping");
   }
+  return stopped_at_contact() ? MotionEnd::Blocked : MotionEnd::Reached;
 }
 
 void GripperBackend::move(const GripperCommand& cmd) {
@@ -84,8 +96,22 @@ JointState IdealArm::joint_state() {
 }
 
 void IdealArm::send_trajectory(const JointTrajectory& traj) {
+  blocked_ = false;
   trajectories_.push_back(traj);
   q_ = traj.q.back();
+}
+
+void IdealArm::send_guarded_trajectory(const JointTrajectory& traj, const ContactStop&) {
+  ++guarded_;
+  trajectories_.push_back(traj);
+  blocked_ = blocks_left_ > 0;
+  if (!blocked_) {
+    q_ = traj.q.back();
+    return;
+  }
+  --blocks_left_;
+  const auto k = static_cast<std::size_t>(block_fraction_ * double(traj.q.size() - 1));
+  q_ = traj.q[std::min(k, traj.q.size() - 1)];
 }
 
 IdealGripper::IdealGripper(GripperLimits limits) : GripperBackend(limits), width_(limits.max_width) {}

@@ -39,6 +39,19 @@ class MotionInterrupted : public std::runtime_error {
 // Asked between the steps of a wait: true means stop now.
 using Interrupt = std::function<bool()>;
 
+// A motion that stops where the arm meets something (a guarded move: the descent onto a part in a
+// bin, where a finger may land on a neighbour): the backend watches the force at the tool while
+// the motion runs and, above `force`, stops the arm there and reports MotionEnd::Blocked. That is
+// not a fault: the backend takes commands again and the caller backs off. force = 0: an ordinary
+// motion (a stall is then a fault, as for every motion).
+struct ContactStop {
+  double force = 0;  // N at the tool (the fingers' contacts with the world in the simulation)
+  bool enabled() const { return force > 0; }
+};
+
+// How a wait for a motion ended (an interrupt throws MotionInterrupted, a failure BackendError).
+enum class MotionEnd { Reached, Blocked };
+
 struct JointState {
   JointVector q, qd;
   bool moving = false;
@@ -106,14 +119,19 @@ class ArmBackend {
   const IkSolver& ik() const { return *ik_; }
 
   // Checks the trajectory against the guard (GuardError: nothing was sent), then sends it.
-  // Returns once the backend accepted it; wait_motion() blocks until it is done.
-  void execute(const JointTrajectory& traj);
+  // Returns once the backend accepted it; wait_motion() blocks until it is done. With `contact`
+  // enabled the motion stops at contact (see ContactStop); GuardError, nothing sent, on an arm
+  // that cannot (can_stop_at_contact()).
+  void execute(const JointTrajectory& traj, const ContactStop& contact = {});
   // A joint target: a trajectory from the current state under the guard's limits scaled by
   // speed_scale (0, 1], sampled every `period` s, through execute().
   void move_to(const JointVector& q, double speed_scale, double period);
   // Blocks until the motion ends; BackendError on a fault or after timeout_s; when `interrupt`
-  // turns true meanwhile, stops the arm and throws MotionInterrupted.
-  void wait_motion(double timeout_s, const Interrupt& interrupt = {});
+  // turns true meanwhile, stops the arm and throws MotionInterrupted. Blocked: a motion sent with
+  // a ContactStop met something and the arm was stopped there (it stands still, not faulted).
+  MotionEnd wait_motion(double timeout_s, const Interrupt& interrupt = {});
+  // Whether this backend can run a motion with a ContactStop (it senses contact while moving).
+  virtual bool can_stop_at_contact() const { return false; }
 
   virtual JointState joint_state() = 0;
   // Stops the arm as fast as is safe. Never throws; callable in any state.
@@ -124,6 +142,10 @@ class ArmBackend {
 
  protected:
   virtual void send_trajectory(const JointTrajectory& traj) = 0;
+  // The same with a contact stop; only called where can_stop_at_contact(). The backend stops the
+  // arm itself at contact; stopped_at_contact() then says so until the next motion is sent.
+  virtual void send_guarded_trajectory(const JointTrajectory& traj, const ContactStop& contact);
+  virtual bool stopped_at_contact() const { return false; }
   // Waits; returns false when `interrupt` (may be empty) turned true before the motion ended.
   virtual bool do_wait_motion(double timeout_s, const Interrupt& interrupt) = 0;
 
@@ -184,12 +206,26 @@ class IdealArm : public ArmBackend {
   const std::vector<JointTrajectory>& trajectories() const { return trajectories_; }
   int stops() const { return stops_; }
 
+  // Contact for tests: the next `count` motions sent with a ContactStop stop after this fraction
+  // of their samples (0 < fraction < 1), as if they met something there.
+  bool can_stop_at_contact() const override { return true; }
+  void block_guarded_motions(double fraction, int count = 1) {
+    block_fraction_ = fraction;
+    blocks_left_ = count;
+  }
+  int guarded_motions() const { return guarded_; }
+
  protected:
   void send_trajectory(const JointTrajectory& traj) override;
+  void send_guarded_trajectory(const JointTrajectory& traj, const ContactStop& contact) override;
+  bool stopped_at_contact() const override { return blocked_; }
   bool do_wait_motion(double, const Interrupt&) override { return true; }
 
  private:
   JointVector q_;
+  double block_fraction_ = 0.5;
+  int blocks_left_ = 0, guarded_ = 0;
+  bool blocked_ = false;
   std::vector<JointTrajectory> trajectories_;
   int stops_ = 0;
 };

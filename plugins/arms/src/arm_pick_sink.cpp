@@ -41,6 +41,10 @@ class ArmPickSink : public gf::Node {
                          "system clock for a real arm, the stream for a simulated or ideal one")
         .one_of({"auto", "stream", "system"});
     c.param<int>("max_grasps", 1, "picks per run (0: no limit); later targets are ignored").at_least(0);
+    c.param<int>("candidates", 1,
+                 "targets of a frame offered to the strategy in order until one is not rejected (a target it cannot "
+                 "plan, or one it refuses for now, moves nothing; the next one is tried)")
+        .range(1, 100);
     return c;
   }
 
@@ -85,17 +89,29 @@ class ArmPickSink : public gf::Node {
     } else if (!targets.frame_id.empty() && !base.empty() && targets.frame_id != base) {
       reject(ctx, "targets are in frame '" + targets.frame_id + "', this arm takes '" + base + "'; nothing was sent");
     } else {
-      const gf::GraspTarget& t = targets.targets.front();
-      {
-        const Eigen::Vector3d p = t.pose.translation(), x = t.pose.linear().col(0);
-        char at[200];
-        std::snprintf(at, sizeof at, "target '%s' at (%.4f, %.4f, %.4f) m, x axis at %.1f deg, width %.3f m (t=%.3f s)",
-                      t.object_id.c_str(), p.x(), p.y(), p.z(), std::atan2(x.y(), x.x()) * 180 / M_PI, t.width, ts * 1e-9);
-        ctx.log(gf::LogLevel::Debug, at);
+      // The first candidate the strategy does not reject is taken; the ones before it moved nothing.
+      const std::size_t n = std::min(targets.targets.size(), static_cast<std::size_t>(p.get<int>("candidates")));
+      for (std::size_t k = 0; k < n; ++k) {
+        const gf::GraspTarget& t = targets.targets[k];
+        {
+          const Eigen::Vector3d p = t.pose.translation(), x = t.pose.linear().col(0);
+          char at[200];
+          std::snprintf(at, sizeof at, "target '%s' at (%.4f, %.4f, %.4f) m, x axis at %.1f deg, width %.3f m (t=%.3f s)",
+                        t.object_id.c_str(), p.x(), p.y(), p.z(), std::atan2(x.y(), x.x()) * 180 / M_PI, t.width, ts * 1e-9);
+          ctx.log(gf::LogLevel::Debug, at);
+        }
+        const arms::PickResult r = strategy_->on_target(*cell_, {t.pose, t.approach, t.width, t.object_id, ts});
+        stream_now_ += static_cast<gf::Timestamp>(r.motion_time * 1e9);
+        const std::string what = "target '" + t.object_id + "'";
+        if (r.status == arms::PickResult::Status::Rejected && k + 1 < n) {
+          ctx.record("arm_rejected_candidate", 1);
+          ctx.log(gf::LogLevel::Debug, what + " (candidate " + std::to_string(k + 1) + " of " + std::to_string(n) +
+                                           "): " + r.message + "; the next one is tried");
+          continue;
+        }
+        report(ctx, what, r);
+        break;
       }
-      const arms::PickResult r = strategy_->on_target(*cell_, {t.pose, t.approach, t.width, t.object_id, ts});
-      stream_now_ += static_cast<gf::Timestamp>(r.motion_time * 1e9);
-      report(ctx, "target '" + t.object_id + "'", r);
     }
     emit_state(ctx);
   }

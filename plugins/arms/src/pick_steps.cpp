@@ -10,9 +10,10 @@ StepPlanner::StepPlanner(const ArmBackend& arm, JointVector start, double speed_
       period_(period),
       state_(std::move(start)) {}
 
-void StepPlanner::move_along(const std::string& name, const std::vector<JointVector>& path) {
+void StepPlanner::move_along(const std::string& name, const std::vector<JointVector>& path, const ContactStop& contact) {
   PickStep s;
   s.name = name;
+  s.contact = contact;
   try {
     s.traj = guard_.fit(path, state_, vmax_, amax_, period_);
   } catch (const GuardError& e) {
@@ -56,9 +57,10 @@ bool StepRunner::run(const PickStep& step) {
   if (!step.is_motion()) return grip(step.name, step.gripper);
   if (stopped()) return false;
   ArmBackend& arm = cell_.arm;
-  arm.execute(step.traj);
+  arm.execute(step.traj, step.contact);
+  MotionEnd end = MotionEnd::Reached;
   try {
-    arm.wait_motion(motion_timeout_ + step.traj.duration(), cell_.should_stop);
+    end = arm.wait_motion(motion_timeout_ + step.traj.duration(), cell_.should_stop);
   } catch (const MotionInterrupted& e) {
     cell_.gripper.stop();
     out_.status = PickResult::Status::Stopped;
@@ -67,11 +69,15 @@ bool StepRunner::run(const PickStep& step) {
   }
   executed_ += step.traj.duration();
   out_.steps.push_back(step.name);
+  if (end == MotionEnd::Blocked) {
+    blocked_ = step.name;
+    out_.steps.back() += " (stopped at contact)";
+  }
   return true;
 }
 
 bool StepRunner::run(const std::vector<PickStep>& steps, std::size_t from, std::size_t to) {
-  for (std::size_t i = from; i < to && i < steps.size(); ++i)
+  for (std::size_t i = from; i < to && i < steps.size() && blocked_.empty(); ++i)
     if (!run(steps[i])) return false;
   return true;
 }

@@ -17,6 +17,7 @@ namespace graspflow::arms {
 struct PickStep {
   std::string name;
   JointTrajectory traj;
+  ContactStop contact;  // a motion that stops where it meets something (a guarded descent)
   GripperCommand gripper;
   bool is_motion() const { return !traj.empty(); }
 };
@@ -28,7 +29,8 @@ class StepPlanner {
   StepPlanner(const ArmBackend& arm, JointVector start, double speed_scale, double acceleration_scale, double period);
   // The guard's time law of `path` (whose first point should be state()) from state(); throws
   // GuardError "motion 'NAME' rejected by the guard: WHY".
-  void move_along(const std::string& name, const std::vector<JointVector>& path);
+  // With `contact` enabled the motion stops at contact when it runs (StepRunner::blocked()).
+  void move_along(const std::string& name, const std::vector<JointVector>& path, const ContactStop& contact = {});
   // One joint motion from state() to `goal`.
   void move_to(const std::string& name, const JointVector& goal) { move_along(name, {state_, goal}); }
   // A gripper command, checked against `limits` now; throws GuardError "gripper step 'NAME' rejected: WHY".
@@ -58,8 +60,13 @@ class StepRunner {
   // BackendError propagates.
   bool run(const PickStep& step);
   bool operator()(const PickStep& step) { return run(step); }
-  // Steps [from, to) of `steps`.
+  // Steps [from, to) of `steps`; a guarded motion that stopped at contact ends them there (true,
+  // with blocked() set).
   bool run(const std::vector<PickStep>& steps, std::size_t from, std::size_t to);
+  // The guarded motion that stopped at contact (its name), if one did; the arm stands there.
+  const std::string& blocked() const { return blocked_; }
+  // Runs again after a block (the caller has planned the way back from where the arm stopped).
+  void clear_blocked() { blocked_.clear(); }
   bool grip(const std::string& name, const GripperCommand& cmd);
   double executed_motion_time() const { return executed_; }  // s of the motions that ran
 
@@ -69,6 +76,7 @@ class StepRunner {
   PickResult& out_;
   double motion_timeout_, gripper_timeout_;
   double executed_ = 0;
+  std::string blocked_;
 };
 
 }  // namespace graspflow::arms

@@ -446,6 +446,13 @@ Contract StationPickResource::describe() {
       .range(-2, 2);
   c.param<double>("gripper_speed", 0.1, "m/s (the RG6 has no speed register: checked, not sent)").range(0.001, 1);
   c.param<double>("gripper_force", 40.0, "N").range(1, 500);
+  c.param<double>("contact_force", 0.0,
+                  "N at the fingers that stops a descent onto a part (a guarded move: the arm backs off and the "
+                  "spot is refused for blocked_picks picks); 0: ordinary descents, a stall faults the arm")
+      .range(0, 500);
+  c.param<double>("blocked_radius", 0.02, "m (base x-y) around a stopped descent's target within which targets are refused")
+      .range(0, 1);
+  c.param<int>("blocked_picks", 3, "picks for which the spot of a stopped descent is refused").range(0, 1000);
   c.param<double>("step", 0.01, "m between Cartesian waypoints").range(0.001, 0.1);
   c.param<double>("jump_threshold", 0.2, "rad: largest joint change between waypoints (0: off)").at_least(0);
   c.param<double>("speed", 0.25, "fraction of the arm's joint velocity limits").range(0.01, 1);
@@ -495,6 +502,9 @@ std::shared_ptr<PickStrategy> StationPickResource::create(ResourceContext& ctx) 
   cfg.bin_drop_height = p.get<double>("bin_drop_height");
   cfg.gripper_speed = p.get<double>("gripper_speed");
   cfg.gripper_force = p.get<double>("gripper_force");
+  cfg.contact_force = p.get<double>("contact_force");
+  cfg.blocked_radius = p.get<double>("blocked_radius");
+  cfg.blocked_picks = p.get<int>("blocked_picks");
   cfg.path.step = p.get<double>("step");
   cfg.path.jump_threshold = p.get<double>("jump_threshold");
   cfg.speed_scale = p.get<double>("speed");

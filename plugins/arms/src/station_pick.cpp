@@ -107,10 +107,15 @@ JointVector StationPick::resolve_shot(const ArmBackend& arm, const JointVector& 
 
 void StationPick::prepare(PickCell& cell) {
   prepared_ = false;
+  blocked_.clear();
+  picks_ = 0;
   const ArmBackend& arm = cell.arm;
   const RobotModel& m = arm.model();
   const GripperLimits& gl = cell.gripper.limits();
   const std::string g = " the " + cell.gripper.name() + " gripper's ";
+  if (cfg_.contact_force > 0 && !arm.can_stop_at_contact())
+    throw std::invalid_argument("station_pick: 'contact_force' is set, but the " + arm.name() +
+                                " arm cannot stop a motion at contact; set it to 0 for this arm");
   auto within = [&](const char* param, double v, double lo, double hi, const char* unit) {
     if (!(v >= lo - 1e-12 && v <= hi + 1e-12)) {
       std::ostringstream s;
@@ -206,6 +211,13 @@ Eigen::Isometry3d StationPick::station_release_pose() const {
                    -Eigen::Vector3d::UnitZ(), down_side());
 }
 
+std::vector<Eigen::Vector3d> StationPick::blocked_spots() const {
+  std::vector<Eigen::Vector3d> v;
+  for (const auto& b : blocked_)
+    if (picks_ < b.until) v.push_back(b.at);
+  return v;
+}
+
 PickResult StationPick::on_target(PickCell& cell, const PickTarget& target) {
   PickResult out;
   auto reject = [&out](const std::string& why) {
@@ -255,6 +267,18 @@ PickResult StationPick::on_target(PickCell& cell, const PickTarget& target) {
     out.message = "a '" + label_of(target.object_id) + "' on the station, where a '" + label_of(station_object_) +
                   "' was set down: not taken";
     return out;
+  }
+  // A spot where a descent was stopped at contact is not tried again for a while.
+  blocked_.erase(std::remove_if(blocked_.begin(), blocked_.end(), [&](const BlockedSpot& b) { return picks_ >= b.until; }),
+                 blocked_.end());
+  for (const auto& b : blocked_) {
+    if ((b.at - target.pose.translation()).head<2>().norm() <= cfg_.blocked_radius) {
+      std::ostringstream s;
+      s.precision(3);
+      s << "target at " << xyz(target.pose.translation()) << " is within " << cfg_.blocked_radius
+        << " m of a descent that was stopped at contact; not tried again for " << b.until - picks_ << " more pick(s)";
+      return reject(s.str());
+    }
   }
   const bool flat = phase_ == Phase::Station && is_flat(target.object_id);
   if (flat && lane_ >= cfg_.tray_lanes)
@@ -403,6 +427,29 @@ PickResult StationPick::move_to_second_shot(PickCell& cell) {
   return out;
 }
 
+bool StationPick::back_off(PickCell& cell, StepRunner& run, PickResult& out, const Eigen::Isometry3d& over,
+                           const JointVector& shot, const char* shot_name) {
+  ArmBackend& arm = cell.arm;
+  PickResult plan_out;
+  try {
+    // Planned from where the arm stopped: the way it came down, then to the shot pose.
+    StepPlanner up(arm, arm.joint_state().q, cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
+    const CartesianPath c = plan_cartesian(arm.ik(), up.state(), over, cfg_.path);
+    if (!c.complete()) throw GuardError("the way back up to " + xyz(over.translation()) + " is not reachable: " + c.error);
+    up.move_along("back_off", c.q);
+    up.move_to(shot_name, shot);
+    run.clear_blocked();
+    return run_steps(cell, run, up.steps(), 0, up.steps().size());
+  } catch (const GuardError& e) {
+    // The arm stays where it stopped, against something: nothing more is sent.
+    phase_ = Phase::Interrupted;
+    out.status = PickResult::Status::Stopped;
+    out.message = std::string("a descent stopped at contact and the back-off could not be planned (") + e.what() +
+                  "): the arm stays where it stopped; nothing more was sent";
+    return false;
+  }
+}
+
 // One pick: from the bin or the station, to the station, the next slot or (a part of flat_labels)
 // the next lane of the tray. Planned whole first.
 PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target, Source from, Dest to) {
@@ -418,6 +465,7 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
   bool turn = false;
   StepPlanner grab(arm, arm.joint_state().q, cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
   std::optional<StepPlanner> carry, release, onward, lost, miss, put_back;
+  Eigen::Isometry3d over_pose = Eigen::Isometry3d::Identity();  // where a blocked descent backs off to
   try {
     // The grasp: the tool z along the approach, closing (tool y) across the part's axis (the
     // target's x), the x on the down_side() half: the placing tilt turns the tool's +x end down.
@@ -451,20 +499,21 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
       if (!r.ok) throw Unplannable(what + " at " + xyz(pose.translation()) + " not reachable: " + r.error);
       return r.q;
     };
-    auto line = [&](StepPlanner& p, const std::string& name, const Eigen::Isometry3d& goal) {
+    auto line = [&](StepPlanner& p, const std::string& name, const Eigen::Isometry3d& goal, const ContactStop& contact = {}) {
       const CartesianPath c = plan_cartesian(ik, p.state(), goal, cfg_.path);
       if (!c.complete())
         throw Unplannable("'" + name + "' to " + xyz(goal.translation()) +
                           " not reachable in a straight line: " + c.error);
-      p.move_along(name, c.q);
+      p.move_along(name, c.q, contact);
       return c.q;
     };
+    over_pose = over;
     const double open = std::min(gl.max_width, std::max(cfg_.open_width, target.width + cfg_.open_margin));
     const GripperCommand open_cmd{open, cfg_.gripper_speed, cfg_.gripper_force};
     grab.move_to("to_pick", nearest(over, grab.state(), "pre-grasp pose"));
     if (turn) line(grab, "turn_180", raised(grasp, -cfg_.approach_height * z));
     grab.grip("open", open_cmd, gl);
-    const std::vector<JointVector> descend = line(grab, "descend", grasp);
+    const std::vector<JointVector> descend = line(grab, "descend", grasp, ContactStop{cfg_.contact_force});
     grab.grip("close", {std::max(gl.min_width, cfg_.grasp_width), cfg_.gripper_speed, cfg_.gripper_force}, gl);
     grab.move_along("lift", reversed(descend));
 
@@ -520,6 +569,7 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
   };
   auto finish = [&](PickResult::Status status, Phase phase, const std::string& message) {
     out.motion_time = run.executed_motion_time();
+    if (status == PickResult::Status::Done) ++picks_;
     out.status = status;
     phase_ = phase;
     out.message = message + (turn ? " (turned 180 degrees: the head lay on the side the placing tilt turns up)" : "");
@@ -527,6 +577,20 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
   };
   const std::size_t lift = grab.steps().size() - 1;
   if (!sequence(grab, 0, lift)) return stopped();  // up to the close
+  if (!run.blocked().empty()) {
+    // The fingers met something on the way down (the close did not run): back up, and the spot is
+    // refused for a while.
+    blocked_.push_back({target.pose.translation(), picks_ + 1 + cfg_.blocked_picks});
+    if (!back_off(cell, run, out, over_pose, back_to_source, source_shot)) return stopped();
+    std::ostringstream s;
+    s.precision(3);
+    s << "not picked: the descent onto the target at " << xyz(target.pose.translation())
+      << " stopped at contact (contact_force " << cfg_.contact_force << " N); backed off, back at the "
+      << (from == Source::Station ? "station" : "bin") << " shot pose; the spot is refused for " << cfg_.blocked_picks
+      << " pick(s)";
+    out.holding = false;
+    return finish(PickResult::Status::Done, from == Source::Station ? Phase::Station : Phase::Bin, s.str());
+  }
   const GripperStatus closed = hand.status();
   const bool held = closed.holding();
   if (!sequence(grab, lift, lift + 1)) return stopped();

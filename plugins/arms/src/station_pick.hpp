@@ -21,6 +21,11 @@
 //
 // A grasp that closes on nothing goes back to the shot pose it was seen from; one that closes
 // wider than the part (held_width_tolerance) drops what it holds back into the bin from above.
+// With contact_force set, every descent onto a part is a guarded move: where the fingers meet
+// something on the way down (a neighbouring part under a jaw) the arm stops there, backs off along
+// the approach, closes nothing and goes back to the shot pose; targets within blocked_radius of
+// that spot are refused for the next blocked_picks picks (the arm sink then takes its next
+// candidate), as the bin changes with every pick.
 //
 // Each call plans its whole sequence (every motion through the guard, from the state the previous
 // one leaves; the branches for a missed or lost part too) before the first motion: a target it
@@ -89,6 +94,11 @@ struct StationPickConfig {
   double station_timeout = 0.0;
   double bin_drop_height = 0.15;
   double gripper_speed = 0.1, gripper_force = 40;                   // m/s, N
+  // Guarded descents (see above): N of contact at the fingers that stops a descent; 0: ordinary
+  // descents (a stall is then a fault of the backend, which ends the run).
+  double contact_force = 0;
+  double blocked_radius = 0.02;  // m (base x-y) around a blocked descent's target
+  int blocked_picks = 3;         // picks (of any outcome) for which the spot is refused
   double speed_scale = 0.25, acceleration_scale = 0.25;
   double period = 0.008;
   double motion_timeout = 60, gripper_timeout = 5;
@@ -134,6 +144,9 @@ class StationPick : public PickStrategy {
   PickResult pick_and_carry(PickCell& cell, const PickTarget& target, Source from, Dest to);
   bool run_plan(PickCell& cell, PickResult& out, const StepPlanner& plan);
   bool run_steps(PickCell& cell, StepRunner& run, const std::vector<PickStep>& steps, std::size_t from, std::size_t to);
+  // After a guarded descent stopped at contact: straight back up to `over`, then to `shot`.
+  bool back_off(PickCell& cell, StepRunner& run, PickResult& out, const Eigen::Isometry3d& over, const JointVector& shot,
+                const char* shot_name);
   Eigen::Isometry3d station_release_pose() const;
   JointVector resolve_shot(const ArmBackend& arm, const JointVector& joints, const std::vector<double>& tcp,
                            const JointVector& seed, const std::string& name) const;
@@ -150,6 +163,16 @@ class StationPick : public PickStrategy {
   std::vector<JointVector> slot_over_q_;    // over each slot's release pose
   std::vector<JointVector> lane_over_q_;    // over each tray lane
   std::optional<std::int64_t> motion_end_;  // arm clock at the end of the last motion
+  struct BlockedSpot {
+    Eigen::Vector3d at;
+    int until;  // refused while picks_ < until
+  };
+  std::vector<BlockedSpot> blocked_;
+  int picks_ = 0;  // picks that ended (Done)
+
+ public:
+  // The spots refused now (for tests and logs).
+  std::vector<Eigen::Vector3d> blocked_spots() const;
 };
 
 }  // namespace graspflow::arms

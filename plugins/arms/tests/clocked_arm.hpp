@@ -20,6 +20,10 @@ class ClockedArm : public IdealArm {
     IdealArm::send_trajectory(traj);
     now_ += static_cast<std::int64_t>(traj.duration() * 1e9);
   }
+  void send_guarded_trajectory(const JointTrajectory& traj, const ContactStop& contact) override {
+    IdealArm::send_guarded_trajectory(traj, contact);
+    now_ += static_cast<std::int64_t>(traj.duration() * 1e9);
+  }
 };
 
 }  // namespace graspflow::arms

@@ -96,6 +96,24 @@ TEST(ArmPickSink, RejectsOutOfWorkspaceAndForeignFrameTargetsWithoutMoving) {
   for (int j = 0; j < 6; ++j) EXPECT_NEAR(s.q[j], kHome[j], 1e-12);  // never left home
 }
 
+// Two targets in one frame, the first out of the workspace: with candidates 1 (the default) the
+// frame is rejected and nothing moves; with candidates 2 the second is picked, the first is
+// counted as a rejected candidate.
+TEST(ArmPickSink, CandidatesAreTriedInOrderUntilOneIsNotRejected) {
+  GraspTargets two = cube_at(0.4, 0.2, 0.05);
+  two.targets.push_back(cube_at(0.4, -0.2, 0.22).targets.front());
+  for (int candidates : {1, 2}) {
+    auto runner = sink();
+    runner.resources(kIdealCell).params(kSinkParams + ", candidates: " + std::to_string(candidates) + "}");
+    runner.push<GraspTargets>("target", two, 1'000'000'000);
+    const RunResult r = runner.run();
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_EQ(metric_count(r, "grasp_attempts"), candidates == 1 ? 0 : 1) << candidates;
+    EXPECT_EQ(metric_count(r, "arm_rejected"), candidates == 1 ? 1 : 0) << candidates;
+    EXPECT_EQ(metric_count(r, "arm_rejected_candidate"), candidates == 1 ? 0 : 1) << candidates;
+  }
+}
+
 // A target that waited in the queue while the arm was busy is older than max_age by the time
 // the arm is free: ignored. A fresh one afterwards is picked.
 TEST(ArmPickSink, IgnoresTargetsOlderThanMaxAge) {

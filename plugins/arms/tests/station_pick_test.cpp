@@ -377,6 +377,74 @@ TEST(StationPick, AMissedPartSendsTheArmBackToWhereItWasSeenFrom) {
   EXPECT_EQ(s.next_slot(), 0);
 }
 
+// A guarded descent (contact_force) that meets something half-way down: the arm stops there,
+// goes straight back up to the pre-grasp pose and to the bin shot; nothing closes. The spot is
+// refused for blocked_picks picks, another part is taken meanwhile, and after them the spot is
+// tried again.
+TEST(StationPick, ADescentStoppedAtContactBacksOffAndTheSpotWaits) {
+  BinpickCell c;
+  StationPickConfig cfg = test_config();
+  cfg.contact_force = 15;
+  cfg.blocked_picks = 2;
+  cfg.mode = StationPickConfig::Mode::OneShot;
+  StationPick s{cfg};
+  s.prepare(c.cell);
+  c.arm.block_guarded_motions(0.5);
+  const std::size_t commands = c.hand.commands().size();
+  const PickResult r = s.on_target(c.cell, screw(kInBin, 30, c.now()));
+  ASSERT_EQ(r.status, PickResult::Status::Done) << r.message;
+  EXPECT_FALSE(r.holding);
+  EXPECT_EQ(r.steps, (Steps{"to_pick", "open", "descend (stopped at contact)", "back_off", "to_bin_shot"}));
+  EXPECT_NE(r.message.find("stopped at contact"), std::string::npos) << r.message;
+  EXPECT_EQ(c.arm.guarded_motions(), 1);
+  EXPECT_EQ(c.hand.commands().size(), commands + 1);  // the open; no close
+  EXPECT_LT((c.arm.joint_state().q - s.bin_shot_joints()).norm(), 1e-12);
+  // The back-off starts where the descent stopped (half-way down) and ends at the pre-grasp pose
+  // straight above the target.
+  const JointTrajectory& descend = trajectory_of(c, r, 0, "descend (stopped at contact)");
+  const JointTrajectory& back = trajectory_of(c, r, 0, "back_off");
+  const Eigen::Vector3d stopped_at = c.model.fk(back.q.front()).translation();
+  const Eigen::Vector3d top = c.model.fk(descend.q.front()).translation(), bottom = c.model.fk(descend.q.back()).translation();
+  EXPECT_GT(stopped_at.z(), bottom.z() + 0.03);
+  EXPECT_LT(stopped_at.z(), top.z() - 0.03);
+  expect_near(c.model.fk(back.q.back()).translation(), top, 1e-4, "back at the pre-grasp pose");
+  expect_straight(c.model, back);
+  EXPECT_EQ(s.blocked_spots().size(), 1u);
+
+  // The same spot (within blocked_radius) is refused, nothing moves; another part is picked.
+  const std::size_t sent = c.arm.trajectories().size();
+  const PickResult again = s.on_target(c.cell, screw(kInBin + Eigen::Vector3d(0.01, 0.005, 0), 80, c.now()));
+  EXPECT_EQ(again.status, PickResult::Status::Rejected);
+  EXPECT_NE(again.message.find("stopped at contact; not tried again for 2 more pick(s)"), std::string::npos) << again.message;
+  EXPECT_EQ(c.arm.trajectories().size(), sent);
+  const Eigen::Vector3d other = kInBin + Eigen::Vector3d(-0.06, 0.04, 0);
+  EXPECT_EQ(s.on_target(c.cell, screw(other, 30, c.now())).status, PickResult::Status::Done);
+  EXPECT_EQ(s.on_target(c.cell, screw(kInBin, 30, c.now())).status, PickResult::Status::Rejected);
+  EXPECT_EQ(s.on_target(c.cell, screw(other, 30, c.now())).status, PickResult::Status::Done);
+  // Two picks later: tried again (and this time not blocked).
+  EXPECT_TRUE(s.blocked_spots().empty());
+  const PickResult later = s.on_target(c.cell, screw(kInBin, 30, c.now()));
+  ASSERT_EQ(later.status, PickResult::Status::Done) << later.message;
+  EXPECT_TRUE(later.holding);
+  EXPECT_EQ(c.arm.guarded_motions(), 4);
+
+  // An arm that cannot stop at contact is refused at prepare, naming the parameter.
+  struct Blind : ClockedArm {
+    using ClockedArm::ClockedArm;
+    bool can_stop_at_contact() const override { return false; }
+  };
+  Blind blind(cell_guard(c.model), make_ik_solver(c.model), ur10e().poses.at("shot"));
+  PickCell blind_cell{blind, c.hand};
+  StationPick t{cfg};
+  try {
+    t.prepare(blind_cell);
+    ADD_FAILURE() << "contact_force was accepted on an arm that cannot stop at contact";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'contact_force' is set, but the ideal arm cannot stop"), std::string::npos)
+        << e.what();
+  }
+}
+
 // Two screws side by side: the jaws stop at twice the width. With held_width_tolerance the pair is
 // dropped back into the bin from 0.15 m (base z) and the next frame decides again; without it, the
 // pair goes to the station.

@@ -193,7 +193,33 @@ void SimArm::send_trajectory(const JointTrajectory& traj) {
     traj_ = traj;
     traj_t0_ = d->time;
     have_traj_ = true;
+    stop_force_ = 0;
+    blocked_ = false;
   });
+}
+
+void SimArm::send_guarded_trajectory(const JointTrajectory& traj, const arms::ContactStop& contact) {
+  send_trajectory(traj);
+  stop_force_ = contact.force;
+}
+
+double SimArm::contact_force(const mjModel* m, const mjData* d) const {
+  double sum = 0;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const bool a1 = m->body_rootid[m->geom_bodyid[c.geom1]] == arm_root_, a2 = m->body_rootid[m->geom_bodyid[c.geom2]] == arm_root_;
+    if (a1 == a2) continue;  // the arm's own parts, or two others
+    mjtNum f[6];
+    mj_contactForce(m, d, i, f);
+    sum += std::abs(f[0]);  // the normal force (the contact frame's first axis)
+  }
+  return sum;
+}
+
+double SimArm::contact_force() {
+  double f = 0;
+  world_->with_data([&](mjModel* m, mjData* d) { f = contact_force(m, d); });
+  return f;
 }
 
 bool SimArm::motion_done(const mjData* d) const {
@@ -209,15 +235,31 @@ bool SimArm::motion_done(const mjData* d) const {
 bool SimArm::do_wait_motion(double timeout_s, const arms::Interrupt& interrupt) {
   double remaining = 0;
   world_->with_data([&](mjModel*, mjData* d) { remaining = traj_t0_ + traj_.duration() - d->time; });
-  bool interrupted = false;
+  bool interrupted = false, blocked = false;
+  const double stop_force = stop_force_;
   const bool done = world_->advance_until(
-      [&](const mjModel*, const mjData* d) {
+      [&](const mjModel* m, const mjData* d) {
         // Asked every 50 ms of simulation time: cheap, and prompt enough.
         if (interrupt && std::fmod(d->time, 0.05) < world_->timestep() && interrupt()) interrupted = true;
-        return interrupted || motion_done(d);
+        if (stop_force > 0 && contact_force(m, d) > stop_force) blocked = true;
+        return interrupted || blocked || motion_done(d);
       },
       std::max(0.0, remaining) + timeout_s);
   if (interrupted) return false;
+  if (blocked) {
+    // Hold where the arm met something and let it come to rest there (at most 0.5 s).
+    stop();
+    world_->with_data([&](mjModel*, mjData*) { blocked_ = true; });
+    world_->advance_until(
+        [&](const mjModel*, const mjData* d) {
+          for (std::size_t i = 0; i < dadr_.size(); ++i)
+            if (std::abs(d->qvel[dadr_[i]]) > cfg_.velocity_tolerance) return false;
+          return true;
+        },
+        0.5);
+    stop();  // the hold at the rest pose
+    return true;
+  }
   if (!done) {
     const JointState s = joint_state();
     std::ostringstream why;

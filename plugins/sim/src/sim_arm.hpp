@@ -80,14 +80,24 @@ class SimArm : public arms::ArmBackend {
   World& world() { return *world_; }
   const SimArmConfig& config() const { return cfg_; }
 
+ // Contact stops: the sum of the normal forces of every contact between the arm's tree (links,
+  // gripper, fingers) and anything else, checked every physics step of the wait; above the
+  // ContactStop's force the arm holds where it is (Blocked).
+  bool can_stop_at_contact() const override { return true; }
+  // That sum now, N.
+  double contact_force();
+
  protected:
   void send_trajectory(const JointTrajectory& traj) override;
+  void send_guarded_trajectory(const JointTrajectory& traj, const arms::ContactStop& contact) override;
+  bool stopped_at_contact() const override { return blocked_; }
   bool do_wait_motion(double timeout_s, const arms::Interrupt& interrupt) override;
 
  private:
   // The world controller (runs under the world lock before every physics step).
   void control(mjData* d, double t);
   bool motion_done(const mjData* d) const;
+  double contact_force(const mjModel* m, const mjData* d) const;
 
   std::shared_ptr<World> world_;
   SimArmConfig cfg_;
@@ -100,6 +110,8 @@ class SimArm : public arms::ArmBackend {
   JointTrajectory traj_;
   double traj_t0_ = 0;
   bool have_traj_ = false;
+  double stop_force_ = 0;  // N: the running motion's ContactStop (0: none)
+  bool blocked_ = false;   // it stopped at contact
 };
 
 class SimGripper : public arms::GripperBackend {

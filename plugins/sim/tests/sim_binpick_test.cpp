@@ -31,6 +31,7 @@ struct Binpick {
     cfg.place_grasp_offset = 0.015;
     cfg.place_height = 0.05;
     cfg.held_width_tolerance = 0.004;
+    cfg.contact_force = 100;  // guarded descents, as the graph's (the jaw pushing the lighter aside in screw_3's pick peaks at 94 N)
     // Two columns: the four screws go into two rows, so the second row's placings pass over the
     // first's standing screws (with place_approach_height 0.08 the held screw knocked one over).
     cfg.cols = 2;
@@ -131,6 +132,65 @@ TEST(SimBinpick, ScrewsGoFromTheBinOverTheStationIntoThePatternHeadDown) {
     EXPECT_LT(s.offset, 0.008) << screw;
     EXPECT_LT(s.tilt_deg, 20) << screw;
     EXPECT_TRUE(s.head_down) << screw;
+  }
+}
+
+// A guarded descent (the strategy's contact_force) with open jaws onto an empty spot of the bin,
+// aimed 15 mm below the floor: the fingers meet the floor, the arm stops there (Blocked, not a
+// fault, the jaws above the aimed pose) and takes the next motion. Without the contact stop the
+// same descent stalls against the floor and faults the arm.
+TEST(SimBinpick, AGuardedDescentStopsOnTheBinFloorAndTheArmTakesCommandsAgain) {
+  for (const bool guarded : {true, false}) {
+    Binpick b;
+    b.c.world->advance(0.5);
+    // The spot of the bin (inner 0.36 x 0.26 m round (0.6, -0.25), floor top at world z 0.81)
+    // farthest from every part.
+    const std::vector<std::string> parts = {"screw_0", "screw_1", "screw_2", "screw_3", "screw_4", "screw_5", "lighter", "marker"};
+    Eigen::Vector3d spot = Eigen::Vector3d::Zero();
+    double best = -1;
+    for (double x = 0.47; x <= 0.73; x += 0.01)
+      for (double y = -0.35; y <= -0.15; y += 0.01) {
+        double nearest = 1e9;
+        for (const auto& id : parts) nearest = std::min(nearest, (b.c.object_pose(id).translation().head<2>() - Eigen::Vector2d(x, y)).norm());
+        if (nearest > best) best = nearest, spot = Eigen::Vector3d(x, y, 0.81 - 0.015);
+      }
+    ASSERT_GT(best, 0.05);
+    const Eigen::Isometry3d aim = b.c.in_base(tool_pose(spot, -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()));
+    Eigen::Isometry3d over = aim;
+    over.translation().z() += 0.12;
+    ArmBackend& arm = *b.c.arm;
+    b.c.grip(0.04, 40);
+    const CartesianPath to_over = plan_cartesian(arm.ik(), arm.joint_state().q, over, {});
+    ASSERT_TRUE(to_over.complete()) << to_over.error;
+    arm.execute(arm.guard().fit(to_over.q, arm.joint_state().q, arm.guard().limits().max_velocity * 0.25,
+                                arm.guard().limits().max_acceleration * 0.25, 0.008));
+    ASSERT_EQ(arm.wait_motion(10), MotionEnd::Reached);
+    const CartesianPath down = plan_cartesian(arm.ik(), arm.joint_state().q, aim, {});
+    ASSERT_TRUE(down.complete()) << down.error;
+    const JointTrajectory descend = arm.guard().fit(down.q, arm.joint_state().q, arm.guard().limits().max_velocity * 0.25,
+                                                    arm.guard().limits().max_acceleration * 0.25, 0.008);
+    if (!guarded) {
+      arm.execute(descend);
+      EXPECT_THROW(arm.wait_motion(2), BackendError);
+      EXPECT_TRUE(arm.faulted());
+      EXPECT_NE(arm.fault().find("bin_floor"), std::string::npos) << arm.fault();
+      continue;
+    }
+    arm.execute(descend, ContactStop{100});  // the graph's contact_force
+    ASSERT_EQ(arm.wait_motion(10), MotionEnd::Blocked);
+    EXPECT_FALSE(arm.faulted()) << arm.fault();
+    const Eigen::Vector3d tcp = b.c.tcp_now();
+    std::printf("  stopped at contact with the TCP %.1f mm above the aimed pose (floor at +15 mm), %.1f N now\n",
+                (tcp.z() - spot.z()) * 1000, b.c.arm->contact_force());
+    EXPECT_GT(tcp.z(), spot.z() + 0.003);
+    EXPECT_LT(tcp.z(), spot.z() + 0.12 - 0.06);  // well down before it met the floor
+    EXPECT_FALSE(arm.joint_state().moving);
+    // It takes the next motion: back up.
+    const CartesianPath up = plan_cartesian(arm.ik(), arm.joint_state().q, over, {});
+    ASSERT_TRUE(up.complete()) << up.error;
+    arm.execute(arm.guard().fit(up.q, arm.joint_state().q, arm.guard().limits().max_velocity * 0.25,
+                                arm.guard().limits().max_acceleration * 0.25, 0.008));
+    EXPECT_EQ(arm.wait_motion(10), MotionEnd::Reached);
   }
 }
 
