@@ -29,6 +29,7 @@ void ArmBackend::execute(const JointTrajectory& traj, const ContactStop& contact
     if (contact.enabled() && !can_stop_at_contact())
       throw GuardError("the " + name() + " arm cannot stop a motion at contact (a contact force was asked for)");
     if (contact.force < 0 || !std::isfinite(contact.force)) throw GuardError("contact force must be finite and >= 0");
+    if (!(contact.duration >= 0 && contact.duration < 10)) throw GuardError("contact duration must be in [0, 10) s");
     const JointState s = joint_state();
     guard_.check_trajectory(traj, s.q);  // GuardError: nothing sent, backend not faulted
     if (traj.q.size() < 2) return;       // already there: nothing to send

@@ -41,11 +41,12 @@ using Interrupt = std::function<bool()>;
 
 // A motion that stops where the arm meets something (a guarded move: the descent onto a part in a
 // bin, where a finger may land on a neighbour): the backend watches the force at the tool while
-// the motion runs and, above `force`, stops the arm there and reports MotionEnd::Blocked. That is
-// not a fault: the backend takes commands again and the caller backs off. force = 0: an ordinary
-// motion (a stall is then a fault, as for every motion).
+// the motion runs and, once it has stayed above `force` for `duration`, stops the arm there and
+// reports MotionEnd::Blocked. That is not a fault: the backend takes commands again and the caller
+// backs off. force = 0: an ordinary motion (a stall is then a fault, as for every motion).
 struct ContactStop {
-  double force = 0;  // N at the tool (the fingers' contacts with the world in the simulation)
+  double force = 0;        // N at the tool (the fingers' contacts with the world in the simulation)
+  double duration = 0.02;  // s above `force` (a finger brushing past a part is a spike, not a stop)
   bool enabled() const { return force > 0; }
 };
 

@@ -66,6 +66,8 @@ bool StepRunner::run(const PickStep& step) {
     out_.status = PickResult::Status::Stopped;
     out_.message = std::string(e.what()) + " (during '" + step.name + "')";
     return false;
+  } catch (const BackendError& e) {
+    throw BackendError(std::string(e.what()) + " (during '" + step.name + "')");  // the arm is faulted and stopped
   }
   executed_ += step.traj.duration();
   out_.steps.push_back(step.name);

@@ -450,6 +450,9 @@ Contract StationPickResource::describe() {
                   "N at the fingers that stops a descent onto a part (a guarded move: the arm backs off and the "
                   "spot is refused for blocked_picks picks); 0: ordinary descents, a stall faults the arm")
       .range(0, 500);
+  c.param<double>("contact_time", 0.02, "s the contact force stays above contact_force before the descent stops (a finger "
+                  "brushing past a part is a spike)")
+      .range(0, 5);
   c.param<double>("blocked_radius", 0.02, "m (base x-y) around a stopped descent's target within which targets are refused")
       .range(0, 1);
   c.param<int>("blocked_picks", 3, "picks for which the spot of a stopped descent is refused").range(0, 1000);
@@ -503,6 +506,7 @@ std::shared_ptr<PickStrategy> StationPickResource::create(ResourceContext& ctx) 
   cfg.gripper_speed = p.get<double>("gripper_speed");
   cfg.gripper_force = p.get<double>("gripper_force");
   cfg.contact_force = p.get<double>("contact_force");
+  cfg.contact_time = p.get<double>("contact_time");
   cfg.blocked_radius = p.get<double>("blocked_radius");
   cfg.blocked_picks = p.get<int>("blocked_picks");
   cfg.path.step = p.get<double>("step");

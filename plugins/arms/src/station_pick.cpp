@@ -513,7 +513,7 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
     grab.move_to("to_pick", nearest(over, grab.state(), "pre-grasp pose"));
     if (turn) line(grab, "turn_180", raised(grasp, -cfg_.approach_height * z));
     grab.grip("open", open_cmd, gl);
-    const std::vector<JointVector> descend = line(grab, "descend", grasp, ContactStop{cfg_.contact_force});
+    const std::vector<JointVector> descend = line(grab, "descend", grasp, ContactStop{cfg_.contact_force, cfg_.contact_time});
     grab.grip("close", {std::max(gl.min_width, cfg_.grasp_width), cfg_.gripper_speed, cfg_.gripper_force}, gl);
     grab.move_along("lift", reversed(descend));
 

@@ -94,9 +94,10 @@ struct StationPickConfig {
   double station_timeout = 0.0;
   double bin_drop_height = 0.15;
   double gripper_speed = 0.1, gripper_force = 40;                   // m/s, N
-  // Guarded descents (see above): N of contact at the fingers that stops a descent; 0: ordinary
-  // descents (a stall is then a fault of the backend, which ends the run).
+  // Guarded descents (see above): N of contact at the fingers, held contact_time s, that stops a
+  // descent; 0: ordinary descents (a stall is then a fault of the backend, which ends the run).
   double contact_force = 0;
+  double contact_time = 0.02;
   double blocked_radius = 0.02;  // m (base x-y) around a blocked descent's target
   int blocked_picks = 3;         // picks (of any outcome) for which the spot is refused
   double speed_scale = 0.25, acceleration_scale = 0.25;

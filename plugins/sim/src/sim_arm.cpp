@@ -193,14 +193,14 @@ void SimArm::send_trajectory(const JointTrajectory& traj) {
     traj_ = traj;
     traj_t0_ = d->time;
     have_traj_ = true;
-    stop_force_ = 0;
+    stop_ = {};
     blocked_ = false;
   });
 }
 
 void SimArm::send_guarded_trajectory(const JointTrajectory& traj, const arms::ContactStop& contact) {
   send_trajectory(traj);
-  stop_force_ = contact.force;
+  world_->with_data([&](mjModel*, mjData*) { stop_ = contact; });
 }
 
 double SimArm::contact_force(const mjModel* m, const mjData* d) const {
@@ -236,12 +236,17 @@ bool SimArm::do_wait_motion(double timeout_s, const arms::Interrupt& interrupt) 
   double remaining = 0;
   world_->with_data([&](mjModel*, mjData* d) { remaining = traj_t0_ + traj_.duration() - d->time; });
   bool interrupted = false, blocked = false;
-  const double stop_force = stop_force_;
+  arms::ContactStop guard;
+  world_->with_data([&](mjModel*, mjData*) { guard = stop_; });
+  double pressed = 0;  // s the contact force has been above guard.force
   const bool done = world_->advance_until(
       [&](const mjModel* m, const mjData* d) {
         // Asked every 50 ms of simulation time: cheap, and prompt enough.
         if (interrupt && std::fmod(d->time, 0.05) < world_->timestep() && interrupt()) interrupted = true;
-        if (stop_force > 0 && contact_force(m, d) > stop_force) blocked = true;
+        if (guard.enabled()) {
+          pressed = contact_force(m, d) > guard.force ? pressed + world_->timestep() : 0.0;
+          if (pressed >= guard.duration) blocked = true;
+        }
         return interrupted || blocked || motion_done(d);
       },
       std::max(0.0, remaining) + timeout_s);
@@ -276,7 +281,12 @@ bool SimArm::do_wait_motion(double timeout_s, const arms::Interrupt& interrupt) 
       for (int i = 0; i < d->ncon && touching.size() < 300; ++i) {
         const mjContact& c = d->contact[i];
         const int b1 = m->body_rootid[m->geom_bodyid[c.geom1]], b2 = m->body_rootid[m->geom_bodyid[c.geom2]];
-        if (b1 == arm_root_ || b2 == arm_root_) touching += (touching.empty() ? "" : ", ") + name(c.geom1) + " - " + name(c.geom2);
+        if ((b1 == arm_root_) == (b2 == arm_root_)) continue;
+        mjtNum f[6];
+        mj_contactForce(m, d, i, f);
+        char force[32];
+        std::snprintf(force, sizeof force, " (%.0f N)", std::abs(f[0]));
+        touching += (touching.empty() ? "" : ", ") + name(c.geom1) + " - " + name(c.geom2) + force;
       }
       if (!touching.empty()) why << "; in contact: " << touching;
     });

@@ -80,9 +80,9 @@ class SimArm : public arms::ArmBackend {
   World& world() { return *world_; }
   const SimArmConfig& config() const { return cfg_; }
 
- // Contact stops: the sum of the normal forces of every contact between the arm's tree (links,
+  // Contact stops: the sum of the normal forces of every contact between the arm's tree (links,
   // gripper, fingers) and anything else, checked every physics step of the wait; above the
-  // ContactStop's force the arm holds where it is (Blocked).
+  // ContactStop's force for its duration the arm holds where it is (Blocked).
   bool can_stop_at_contact() const override { return true; }
   // That sum now, N.
   double contact_force();
@@ -110,7 +110,7 @@ class SimArm : public arms::ArmBackend {
   JointTrajectory traj_;
   double traj_t0_ = 0;
   bool have_traj_ = false;
-  double stop_force_ = 0;  // N: the running motion's ContactStop (0: none)
+  arms::ContactStop stop_;  // the running motion's (force 0: none)
   bool blocked_ = false;   // it stopped at contact
 };
 

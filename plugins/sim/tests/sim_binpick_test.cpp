@@ -31,7 +31,8 @@ struct Binpick {
     cfg.place_grasp_offset = 0.015;
     cfg.place_height = 0.05;
     cfg.held_width_tolerance = 0.004;
-    cfg.contact_force = 100;  // guarded descents, as the graph's (the jaw pushing the lighter aside in screw_3's pick peaks at 94 N)
+    cfg.contact_force = 30;  // guarded descents, as the graph's
+    cfg.blocked_picks = 1;
     // Two columns: the four screws go into two rows, so the second row's placings pass over the
     // first's standing screws (with place_approach_height 0.08 the held screw knocked one over).
     cfg.cols = 2;
@@ -102,18 +103,23 @@ struct Binpick {
 };
 
 // screw_0 and screw_5 lie side by side in the scene's bin: the jaws close on both (about 15 mm),
-// and the strategy puts them back (held_width_tolerance) instead of carrying two.
+// and the strategy puts them back (held_width_tolerance) instead of carrying two; screw_5 is
+// picked later.
 TEST(SimBinpick, ScrewsGoFromTheBinOverTheStationIntoThePatternHeadDown) {
   Binpick b;
   b.c.world->advance(0.5);  // the parts settle
   // The scene starts at the bin shot pose: the first target is picked from there.
   std::vector<std::pair<std::string, int>> placed;  // screw, slot
-  int put_back = 0;
-  for (const std::string id : {"screw_0", "screw_1", "screw_2", "screw_3", "screw_4"}) {
+  int put_back = 0, blocked = 0;
+  std::vector<std::string> queue = {"screw_0", "screw_1", "screw_2", "screw_3", "screw_4", "screw_5"};
+  for (std::size_t k = 0; k < queue.size(); ++k) {
+    const std::string id = queue[k];
     const int slot = b.strategy.next_slot();
     const PickResult first = b.step(id);
     if (first.status != PickResult::Status::Running) {
       put_back += first.message.rfind("not picked: the gripper closed at", 0) == 0;
+      // A descent stopped at contact: tried again once, after the others (as the cell does).
+      if (first.message.find("stopped at contact") != std::string::npos && ++blocked == 1) queue.push_back(id);
       continue;
     }
     const PickResult second = b.step(id);
@@ -121,6 +127,9 @@ TEST(SimBinpick, ScrewsGoFromTheBinOverTheStationIntoThePatternHeadDown) {
     if (b.strategy.next_slot() == slot + 1) placed.emplace_back(id, slot);
   }
   EXPECT_EQ(put_back, 1);  // screw_0, with screw_5 beside it
+  // screw_3's left jaw comes down on the lighter: the descent stops, twice. (Without the contact
+  // stop the jaw pressed on the lighter with up to 94 N for 18 s until it gave way.)
+  EXPECT_EQ(blocked, 2);
   b.c.world->advance(1.0);
   // Every screw placed, and each still stands in its slot once the later ones went in beside it
   // and behind it.
@@ -176,7 +185,7 @@ TEST(SimBinpick, AGuardedDescentStopsOnTheBinFloorAndTheArmTakesCommandsAgain) {
       EXPECT_NE(arm.fault().find("bin_floor"), std::string::npos) << arm.fault();
       continue;
     }
-    arm.execute(descend, ContactStop{100});  // the graph's contact_force
+    arm.execute(descend, ContactStop{30});  // the graph's contact_force
     ASSERT_EQ(arm.wait_motion(10), MotionEnd::Blocked);
     EXPECT_FALSE(arm.faulted()) << arm.fault();
     const Eigen::Vector3d tcp = b.c.tcp_now();
