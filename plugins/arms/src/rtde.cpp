@@ -282,6 +282,7 @@ void Client::read_loop() {
         get6("actual_q", s.q);
         get6("actual_qd", s.qd);
         get6("target_q", s.target_q);
+        get6("actual_TCP_force", s.tcp_force);
         s.runtime_state = static_cast<std::uint32_t>(get("runtime_state", kStopped));
         s.robot_mode = static_cast<std::int32_t>(get("robot_mode", kRobotModeRunning));
         s.safety_mode = static_cast<std::int32_t>(get("safety_mode", 1));
@@ -335,6 +336,10 @@ State Client::next(std::chrono::steady_clock::time_point after, double timeout_s
   if (!have_state_ || state_.received <= after)
     throw BackendError("RTDE " + endpoint_ + ": no new state within " + std::to_string(timeout_s) + " s");
   return state_;
+}
+
+bool Client::streams(const std::string& name) const {
+  return std::find(names_.begin(), names_.end(), name) != names_.end();
 }
 
 std::vector<std::string> Client::messages() const {

@@ -52,7 +52,9 @@ std::string robot_mode_name(std::int32_t m);
 // answers NOT_FOUND for them (older software).
 inline const std::vector<std::string> kRequiredOutputs = {"timestamp", "actual_q", "actual_qd", "target_q", "runtime_state",
                                                           "robot_mode", "safety_mode", "speed_scaling"};
-inline const std::vector<std::string> kOptionalOutputs = {"target_speed_fraction", "safety_status"};
+// actual_TCP_force: "generalized forces in the TCP" (Fx, Fy, Fz in N, then torques), what a
+// guarded motion watches (UrArm's contact stop); a controller without it cannot stop at contact.
+inline const std::vector<std::string> kOptionalOutputs = {"target_speed_fraction", "safety_status", "actual_TCP_force"};
 
 struct Package {
   std::uint8_t type = 0;
@@ -107,6 +109,7 @@ struct State {
   std::int32_t safety_mode = 1;
   double speed_scaling = 1;           // the speed slider times the controller's own scaling
   double target_speed_fraction = 1;   // the speed slider (1 when the controller does not say)
+  std::array<double, 6> tcp_force{};  // actual_TCP_force (zeros when not streamed)
   std::chrono::steady_clock::time_point received;  // when it arrived here
 };
 
@@ -132,6 +135,8 @@ class Client {
   const std::string& endpoint() const { return endpoint_; }
   // Text messages the controller sent ('M'), newest last (at most 16 kept).
   std::vector<std::string> messages() const;
+  // Whether the stream carries this output (an optional one the controller lacks is dropped).
+  bool streams(const std::string& name) const;
 
  private:
   Package request(std::uint8_t type, const std::string& payload, double timeout_s);

@@ -114,7 +114,18 @@ JointState UrArm::joint_state() {
   return js;
 }
 
+bool UrArm::can_stop_at_contact() const { return rtde_ && rtde_->streams("actual_TCP_force"); }
+
+void UrArm::send_guarded_trajectory(const JointTrajectory& traj, const ContactStop& contact) {
+  const rtde::State s = rtde_->latest(cfg_.state_max_age, cfg_.io_timeout);
+  send_trajectory(traj);
+  contact_ = contact;
+  std::copy(s.tcp_force.begin(), s.tcp_force.begin() + 3, force_zero_.begin());
+}
+
 void UrArm::send_trajectory(const JointTrajectory& traj) {
+  contact_ = {};
+  blocked_ = false;
   const std::string name = "graspflow_motion_" + std::to_string(programs_ + 1);
   const std::string program = motion_program(traj, name, cfg_.servo);
   program_lines_ = static_cast<int>(std::count(program.begin(), program.end(), '\n'));
@@ -155,6 +166,7 @@ bool UrArm::do_wait_motion(double timeout_s, const Interrupt& interrupt) {
   // Program time: wall time times the controller's speed scaling, so a speed slider at 10 %
   // gives the motion ten times as long before it times out.
   double program_time = 0;
+  double pressed = 0;  // s the TCP force has been above contact_.force
   auto last = Clock::now();
   for (;;) {
     if (interrupt && interrupt()) return false;  // the caller stops the arm
@@ -171,8 +183,29 @@ bool UrArm::do_wait_motion(double timeout_s, const Interrupt& interrupt) {
     if (primary_)
       if (const auto ex = primary_->runtime_exception_since(sent_at_))
         throw BackendError("the UR controller stopped program " + name + ": " + ex->str() + "; the arm was stopped");
-    program_time += std::chrono::duration<double>(s.received - last).count() * std::max(0.0, s.speed_scaling);
+    const double dt = std::chrono::duration<double>(s.received - last).count();
+    program_time += dt * std::max(0.0, s.speed_scaling);
     last = s.received;
+    if (contact_.enabled() && seen_playing) {
+      const double f = std::hypot(s.tcp_force[0] - force_zero_[0], s.tcp_force[1] - force_zero_[1], s.tcp_force[2] - force_zero_[2]);
+      pressed = f > contact_.force ? pressed + dt : 0.0;
+      if (pressed >= contact_.duration) {
+        stop();  // replaces the program with a stopj; the arm decelerates where it is
+        // Until it is at rest (the next motion is planned from where it stands).
+        const auto rest_deadline = after(cfg_.io_timeout);
+        for (;;) {
+          const rtde::State r = rtde_->next(last, cfg_.io_timeout);
+          last = r.received;
+          const JointVector qd = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(r.qd.data());
+          if (r.runtime_state != rtde::kPlaying && qd.cwiseAbs().maxCoeff() < 1e-3) break;
+          if (Clock::now() > rest_deadline)
+            throw BackendError("program " + name + " was stopped at contact, but the arm did not come to rest within " +
+                               std::to_string(cfg_.io_timeout) + " s");
+        }
+        blocked_ = true;
+        return true;
+      }
+    }
     if (!rtde::safety_mode_ok(s.safety_mode))
       throw BackendError(with_messages("UR controller reports safety mode " + rtde::safety_mode_name(s.safety_mode) +
                                        " during program " + name + " (protective or emergency stop)"));

@@ -64,9 +64,17 @@ class UrArm : public ArmBackend {
   JointState joint_state() override;
   void stop() noexcept override;
   int programs_sent() const { return programs_; }
+  // Contact stops are watched here, on the PC: the TCP force the controller streams
+  // (actual_TCP_force; the norm of Fx, Fy, Fz less its value when the motion was sent, so a
+  // payload or sensor offset does not count) above the ContactStop's force for its duration
+  // stops the arm as stop() does (a stopj program, then dashboard "stop"); the wait returns
+  // Blocked, not a fault. A controller that does not stream the force cannot.
+  bool can_stop_at_contact() const override;
 
  protected:
   void send_trajectory(const JointTrajectory& traj) override;
+  void send_guarded_trajectory(const JointTrajectory& traj, const ContactStop& contact) override;
+  bool stopped_at_contact() const override { return blocked_; }
   bool do_wait_motion(double timeout_s, const Interrupt& interrupt) override;
 
  private:
@@ -80,6 +88,9 @@ class UrArm : public ArmBackend {
   JointVector goal_;
   int programs_ = 0;
   int program_lines_ = 0;
+  ContactStop contact_;               // the running program's (force 0: none)
+  std::array<double, 3> force_zero_{};  // the TCP force when it was sent
+  bool blocked_ = false;              // it was stopped at contact
 };
 
 }  // namespace graspflow::arms

@@ -336,6 +336,54 @@ TEST(UrBackend, AStopRequestDuringAMotionStopsTheArm) {
   EXPECT_LT(std::abs(ur.q()[0] - kReady[0]), 0.55) << "stopped well before the goal";
 }
 
+// A guarded motion (ContactStop) 10 cm straight down, a surface 5 cm under the TCP: the backend
+// watches the streamed TCP force, zeroed when the motion was sent (the fake's sensor reads 40 N
+// before any contact: a payload not configured), stops the arm once the push stays above 30 N for
+// 20 ms (a stopj program) and reports Blocked, not a fault; the arm then takes the next motion. A
+// surface the motion does not reach: Reached.
+TEST(UrBackend, AGuardedMotionStopsAtContactFromTheStreamedForce) {
+  const RobotModel m = ur5e();
+  const Eigen::Isometry3d start = m.fk(ready());
+  for (const double depth : {0.05, 0.2}) {
+    FakeUrOptions o = at_ready();
+    o.tcp_force_offset = {0, 0, -40, 0, 0, 0};
+    o.contact_surface_z = start.translation().z() - depth;
+    FakeUrController ur(o);
+    auto arm = connect(ur);
+    ASSERT_TRUE(arm->can_stop_at_contact());
+    Eigen::Isometry3d goal = start;
+    goal.translation().z() -= 0.10;
+    const CartesianPath down = plan_cartesian(arm->ik(), arm->joint_state().q, goal, {});
+    ASSERT_TRUE(down.complete()) << down.error;
+    const auto& l = arm->guard().limits();
+    arm->execute(arm->guard().fit(down.q, arm->joint_state().q, l.max_velocity * 0.2, l.max_acceleration * 0.2, 0.008),
+                 ContactStop{30, 0.02});
+    const MotionEnd end = arm->wait_motion(10);
+    EXPECT_FALSE(arm->faulted()) << arm->fault();
+    const double z = ur.tcp_pose()[2];
+    if (depth > 0.1) {
+      EXPECT_EQ(end, MotionEnd::Reached);
+      EXPECT_NEAR(z, goal.translation().z(), 1e-3);
+      EXPECT_EQ(ur.script_connections().size(), 1u);
+      continue;
+    }
+    ASSERT_EQ(end, MotionEnd::Blocked);
+    ASSERT_TRUE(eventually([&] {
+      const auto sc = ur.script_connections();
+      return sc.size() == 2 && sc[1] == stop_program(2.0);
+    }));
+    EXPECT_LT(z, o.contact_surface_z - 0.0015) << "pressed at least 30 N into the surface";
+    EXPECT_GT(z, goal.translation().z() + 0.02) << "stopped well short of the goal";
+    EXPECT_FALSE(arm->joint_state().moving);
+    // Back up: an ordinary motion from where it stopped.
+    const CartesianPath up = plan_cartesian(arm->ik(), arm->joint_state().q, start, {});
+    ASSERT_TRUE(up.complete()) << up.error;
+    arm->execute(arm->guard().fit(up.q, arm->joint_state().q, l.max_velocity * 0.2, l.max_acceleration * 0.2, 0.008));
+    EXPECT_EQ(arm->wait_motion(10), MotionEnd::Reached);
+    EXPECT_NEAR(ur.tcp_pose()[2], start.translation().z(), 1e-3);
+  }
+}
+
 TEST(UrBackend, NoControllerIsAClearError) {
   UrConfig c;
   c.host = "127.0.0.1";

@@ -227,6 +227,14 @@ struct FakeUrOptions {
   Joints initial_q{};
   std::array<double, 3> tcp_offset{};  // m, flange -> TCP in the flange frame (actual_TCP_pose)
   double speed_scaling = 1.0, target_speed_fraction = 1.0;
+  // actual_TCP_force ([RTDE]: "generalized forces in the TCP", N and Nm): the sensor's offset
+  // (a payload not configured, drift) plus, with a surface set, its push on a tool pressed into
+  // it: a horizontal surface at base z = contact_surface_z pushing up with contact_stiffness N/m
+  // times the TCP's depth below it. The arm is not held back (the fake has no physics); a
+  // client sees the force grow as the tool goes deeper.
+  std::array<double, 6> tcp_force_offset{};
+  double contact_surface_z = -1e9;  // m; below the workspace: no surface
+  double contact_stiffness = 20000;  // N/m
 
   // --- RTDE
   std::vector<std::uint16_t> rtde_protocol_versions = {2};

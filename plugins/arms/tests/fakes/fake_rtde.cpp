@@ -58,6 +58,7 @@ std::string output_type(const std::string& name) {
       {"actual_q", "VECTOR6D"},     {"actual_qd", "VECTOR6D"},    {"actual_TCP_pose", "VECTOR6D"},
       {"robot_mode", "INT32"},      {"safety_mode", "INT32"},     {"safety_status", "INT32"},
       {"runtime_state", "UINT32"},  {"speed_scaling", "DOUBLE"},  {"target_speed_fraction", "DOUBLE"},
+      {"actual_TCP_force", "VECTOR6D"},
   };
   const auto it = fixed.find(name);
   if (it != fixed.end()) return it->second;
@@ -280,6 +281,12 @@ void FakeUrController::serve_rtde(net::Connection& c, const std::atomic<bool>& s
       else if (n == "actual_qd" || n == "target_qd") for (double v : qd) net::put_f64(r, v);
       else if (n == "target_q") for (double v : target) net::put_f64(r, v);
       else if (n == "actual_TCP_pose") for (double v : detail::tcp_pose_of(q, detail::dh_table(opt_.model, e_series()), opt_.tcp_offset)) net::put_f64(r, v);
+      else if (n == "actual_TCP_force") {
+        const double z = detail::tcp_pose_of(q, detail::dh_table(opt_.model, e_series()), opt_.tcp_offset)[2];
+        std::array<double, 6> f = opt_.tcp_force_offset;
+        f[2] += opt_.contact_stiffness * std::max(0.0, opt_.contact_surface_z - z);
+        for (double v : f) net::put_f64(r, v);
+      }
       else if (n == "robot_mode") net::put_i32(r, static_cast<std::int32_t>(robot_mode_));
       else if (n == "safety_mode" || n == "safety_status") net::put_i32(r, static_cast<std::int32_t>(safety_mode_));
       else if (n == "runtime_state") net::put_u32(r, static_cast<std::uint32_t>(runtime_));
