@@ -343,7 +343,7 @@ PickResult StationPick::clear_station(PickCell& cell) {
     plan.grip("open", open, gl);
     const CartesianPath down = plan_cartesian(arm.ik(), plan.state(), station_release_pose(), cfg_.path);
     if (!down.complete()) throw GuardError("the station's release pose is not reachable in a straight line: " + down.error);
-    plan.move_along("descend", down.q);
+    plan.move_along("descend", down.q, ContactStop{cfg_.contact_force, cfg_.contact_time});
     plan.grip("close", {std::max(gl.min_width, cfg_.grasp_width), cfg_.gripper_speed, cfg_.gripper_force}, gl);
     plan.move_along("lift", reversed(down.q));
     JointVector q = drop_joints(arm);
@@ -356,7 +356,22 @@ PickResult StationPick::clear_station(PickCell& cell) {
     out.message = "could not clear the station: " + std::string(e.what()) + "; nothing was sent";
     return out;
   }
-  if (!run_plan(cell, out, plan)) return out;
+  {
+    StepRunner run(cell, out, cfg_.motion_timeout, cfg_.gripper_timeout);
+    phase_ = Phase::Interrupted;  // until the plan ends where it was planned to
+    const bool done = run_steps(cell, run, plan.steps(), 0, plan.steps().size());
+    out.motion_time = run.executed_motion_time();
+    if (!done) return out;
+    if (!run.blocked().empty()) {
+      if (!back_off(cell, run, out, arm.model().fk(station_over_q_), station_shot_q_, "to_station_shot")) {
+        out.motion_time = run.executed_motion_time();
+        return out;
+      }
+      out.motion_time = run.executed_motion_time();
+      return station_blocked(out, "clearing the station: the descent onto where the part was released stopped at contact; "
+                                  "backed off, back at the station shot pose");
+    }
+  }
   phase_ = Phase::Bin;
   out.status = PickResult::Status::Done;
   std::ostringstream s;
@@ -364,6 +379,21 @@ PickResult StationPick::clear_station(PickCell& cell) {
   s << "no target of the part on the station for " << waited
     << " s (station_timeout): taken where it was released and dropped back into the bin; back at the bin shot pose";
   out.message = s.str();
+  return out;
+}
+
+// A descent onto the part on the station stopped at contact (the arm is back at the station shot):
+// the next frame tries again; a second stop there ends the cycle.
+PickResult StationPick::station_blocked(PickResult& out, const std::string& message) {
+  if (++station_blocks_ >= 2) {
+    phase_ = Phase::Interrupted;
+    out.status = PickResult::Status::Stopped;
+    out.message = message + "; the second stop on the station: the cycle stops (look at the station, then restart the graph)";
+    return out;
+  }
+  phase_ = Phase::Station;
+  out.status = PickResult::Status::Running;
+  out.message = message + "; the next frame tries again";
   return out;
 }
 
@@ -430,7 +460,6 @@ PickResult StationPick::move_to_second_shot(PickCell& cell) {
 bool StationPick::back_off(PickCell& cell, StepRunner& run, PickResult& out, const Eigen::Isometry3d& over,
                            const JointVector& shot, const char* shot_name) {
   ArmBackend& arm = cell.arm;
-  PickResult plan_out;
   try {
     // Planned from where the arm stopped: the way it came down, then to the shot pose.
     StepPlanner up(arm, arm.joint_state().q, cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
@@ -578,18 +607,22 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
   const std::size_t lift = grab.steps().size() - 1;
   if (!sequence(grab, 0, lift)) return stopped();  // up to the close
   if (!run.blocked().empty()) {
-    // The fingers met something on the way down (the close did not run): back up, and the spot is
-    // refused for a while.
-    blocked_.push_back({target.pose.translation(), picks_ + 1 + cfg_.blocked_picks});
+    // The fingers met something on the way down (the close did not run): back up.
     if (!back_off(cell, run, out, over_pose, back_to_source, source_shot)) return stopped();
     std::ostringstream s;
     s.precision(3);
-    s << "not picked: the descent onto the target at " << xyz(target.pose.translation())
-      << " stopped at contact (contact_force " << cfg_.contact_force << " N); backed off, back at the "
-      << (from == Source::Station ? "station" : "bin") << " shot pose; the spot is refused for " << cfg_.blocked_picks
-      << " pick(s)";
+    s << "not picked: the descent onto the target at " << xyz(target.pose.translation()) << " stopped at contact ("
+      << cfg_.contact_force << " N for " << cfg_.contact_time << " s); backed off, back at the "
+      << (from == Source::Station ? "station" : "bin") << " shot pose";
     out.holding = false;
-    return finish(PickResult::Status::Done, from == Source::Station ? Phase::Station : Phase::Bin, s.str());
+    if (from == Source::Station) {
+      out.motion_time = run.executed_motion_time();
+      return station_blocked(out, s.str());
+    }
+    // In the bin the spot is refused for a while.
+    blocked_.push_back({target.pose.translation(), picks_ + 1 + cfg_.blocked_picks});
+    s << "; the spot is refused for " << cfg_.blocked_picks << " pick(s)";
+    return finish(PickResult::Status::Done, Phase::Bin, s.str());
   }
   const GripperStatus closed = hand.status();
   const bool held = closed.holding();
@@ -622,6 +655,7 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
   }
   if (!all(*onward)) return stopped();
   if (to_station) {
+    station_blocks_ = 0;
     station_width_ = target.width;
     station_object_ = target.object_id;
     return finish(PickResult::Status::Running, Phase::Station, "on the station, waiting for its re-detection");

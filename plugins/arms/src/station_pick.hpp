@@ -23,9 +23,11 @@
 // wider than the part (held_width_tolerance) drops what it holds back into the bin from above.
 // With contact_force set, every descent onto a part is a guarded move: where the fingers meet
 // something on the way down (a neighbouring part under a jaw) the arm stops there, backs off along
-// the approach, closes nothing and goes back to the shot pose; targets within blocked_radius of
-// that spot are refused for the next blocked_picks picks (the arm sink then takes its next
-// candidate), as the bin changes with every pick.
+// the approach, closes nothing and goes back to the shot pose; in the bin, targets within
+// blocked_radius of that spot are refused for the next blocked_picks picks (the arm sink then takes
+// its next candidate), as the bin changes with every pick. On the station (one part on a flat
+// plate: something is wrong there) the next frame tries again; a second stop there ends the cycle
+// (Stopped: the station needs a look, the graph a restart).
 //
 // Each call plans its whole sequence (every motion through the guard, from the state the previous
 // one leaves; the branches for a missed or lost part too) before the first motion: a target it
@@ -145,6 +147,7 @@ class StationPick : public PickStrategy {
   PickResult pick_and_carry(PickCell& cell, const PickTarget& target, Source from, Dest to);
   bool run_plan(PickCell& cell, PickResult& out, const StepPlanner& plan);
   bool run_steps(PickCell& cell, StepRunner& run, const std::vector<PickStep>& steps, std::size_t from, std::size_t to);
+  PickResult station_blocked(PickResult& out, const std::string& message);
   // After a guarded descent stopped at contact: straight back up to `over`, then to `shot`.
   bool back_off(PickCell& cell, StepRunner& run, PickResult& out, const Eigen::Isometry3d& over, const JointVector& shot,
                 const char* shot_name);
@@ -169,7 +172,8 @@ class StationPick : public PickStrategy {
     int until;  // refused while picks_ < until
   };
   std::vector<BlockedSpot> blocked_;
-  int picks_ = 0;  // picks that ended (Done)
+  int picks_ = 0;           // picks that ended (Done)
+  int station_blocks_ = 0;  // descents onto the part on the station stopped at contact, since it was set down
 
  public:
   // The spots refused now (for tests and logs).

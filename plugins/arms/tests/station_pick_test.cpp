@@ -445,6 +445,45 @@ TEST(StationPick, ADescentStoppedAtContactBacksOffAndTheSpotWaits) {
   }
 }
 
+// On the station (one part on a flat plate) a stopped descent is tried again by the next frame;
+// the second stop there ends the cycle: Stopped, and every later target is refused.
+TEST(StationPick, TwoStoppedDescentsOnTheStationEndTheCycle) {
+  BinpickCell c;
+  StationPickConfig cfg = test_config();
+  cfg.contact_force = 30;
+  StationPick s{cfg};
+  s.prepare(c.cell);
+  ASSERT_EQ(s.on_target(c.cell, screw(kInBin, 30, c.now())).status, PickResult::Status::Running);
+  c.arm.block_guarded_motions(0.5, 2);
+  const PickResult first = s.on_target(c.cell, screw(kOnStation, 0, c.now()));
+  ASSERT_EQ(first.status, PickResult::Status::Running) << first.message;
+  EXPECT_EQ(first.steps, (Steps{"to_pick", "open", "descend (stopped at contact)", "back_off", "to_station_shot"}));
+  EXPECT_NE(first.message.find("the next frame tries again"), std::string::npos) << first.message;
+  EXPECT_EQ(s.phase(), StationPick::Phase::Station);
+  EXPECT_LT((c.arm.joint_state().q - s.station_shot_joints()).norm(), 1e-12);
+  EXPECT_TRUE(s.blocked_spots().empty());  // the station's spot is not refused: it holds the one part
+  const PickResult second = s.on_target(c.cell, screw(kOnStation, 0, c.now()));
+  ASSERT_EQ(second.status, PickResult::Status::Stopped) << second.message;
+  EXPECT_NE(second.message.find("the second stop on the station"), std::string::npos) << second.message;
+  EXPECT_EQ(s.phase(), StationPick::Phase::Interrupted);
+  EXPECT_EQ(s.on_target(c.cell, screw(kOnStation, 0, c.now())).status, PickResult::Status::Rejected);
+
+  // Clearing the station (station_timeout) descends guarded too: a stop backs off to the station
+  // shot, and the timeout runs again from there.
+  BinpickCell d;
+  cfg.station_timeout = 5;
+  StationPick t{cfg};
+  t.prepare(d.cell);
+  ASSERT_EQ(t.on_target(d.cell, screw(kInBin, 30, d.now())).status, PickResult::Status::Running);
+  d.arm.block_guarded_motions(0.5, 1);
+  const PickResult clear = t.on_idle(d.cell, d.now() + 5'000'000'000);
+  ASSERT_EQ(clear.status, PickResult::Status::Running) << clear.message;
+  EXPECT_EQ(clear.steps, (Steps{"to_station", "open", "descend (stopped at contact)", "back_off", "to_station_shot"}));
+  EXPECT_LT((d.arm.joint_state().q - t.station_shot_joints()).norm(), 1e-12);
+  EXPECT_EQ(t.on_idle(d.cell, d.now() + 4'000'000'000).status, PickResult::Status::Ignored);
+  EXPECT_EQ(t.on_idle(d.cell, d.now() + 5'000'000'000).status, PickResult::Status::Done);  // not blocked this time
+}
+
 // Two screws side by side: the jaws stop at twice the width. With held_width_tolerance the pair is
 // dropped back into the bin from 0.15 m (base z) and the next frame decides again; without it, the
 // pair goes to the station.
