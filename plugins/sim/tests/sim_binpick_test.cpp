@@ -180,7 +180,7 @@ TEST(SimBinpick, AGuardedDescentStopsOnTheBinFloorAndTheArmTakesCommandsAgain) {
                                                     arm.guard().limits().max_acceleration * 0.25, 0.008);
     if (!guarded) {
       arm.execute(descend);
-      EXPECT_THROW(arm.wait_motion(2), BackendError);
+      EXPECT_THROW(arm.wait_motion(0.5), BackendError);
       EXPECT_TRUE(arm.faulted());
       EXPECT_NE(arm.fault().find("bin_floor"), std::string::npos) << arm.fault();
       continue;
