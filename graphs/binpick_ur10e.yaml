@@ -20,16 +20,17 @@ resources:
   # the part (at least 18 mm): a 40 mm opening came down on a neighbour in most of a full bin.
   # What goes back into the bin is dropped 5 cm above its floor (from 14 cm screws sank into the
   # 1 cm floor and stuck there).
-  # Every descent onto a part stops where the fingers press on something with 30 N for 20 ms (a
-  # jaw on a neighbour that does not give way): the arm backs off and that spot waits 3 picks (the
-  # sink then takes its next candidate). In the physics a jaw brushing past a part peaks at 6-25 N
-  # for under 30 ms; a jaw stalled on one pressed with 45-95 N for seconds, and one such stall had
-  # ended a whole run with the arm faulted.
+  # Every descent onto a part stops where the fingers press on something with 30 N for 2 s (a
+  # jaw on a neighbour that does not give way): the arm backs off and that spot waits 3 picks or
+  # 30 s (the sink then takes its next candidate). In the physics a jaw brushing past a part peaks
+  # at 6-25 N for under 30 ms, one pushing a part aside presses 30-65 N for up to 1.4 s; a jaw
+  # stalled on a part pressed 45-95 N for 18 s and 61 s, and the second stall had ended a whole run
+  # with the arm faulted. (At 20 ms one bin stopped 15 descents that would have pushed through.)
   pick: {type: station_pick, params: {mode: "${mode}", bin_shot_tcp: [0.525, -0.25, 0.635, 0], station_shot_tcp: [0.525, 0.12, 0.635, 0],
                                       station_release_height: 0.006, place_grasp_offset: 0.015,
                                       place_height: 0.05, held_width_tolerance: 0.004, station_timeout: 5,
                                       flat_labels: [lighter, marker], tray_origin: [0.55, 0.35, 0.01],
-                                      open_width: 0.018, bin_drop_height: 0.06, contact_force: 30}}
+                                      open_width: 0.018, bin_drop_height: 0.06, contact_force: 30, contact_time: 2}}
 nodes:
   # max_age 0: the camera streams while the arm moves; station_pick itself ignores every frame
   # taken before its last motion ended (arm_stale in the report).

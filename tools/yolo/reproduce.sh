@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The shipped binpick detector end to end: render the sets, train, export, check the ONNX file with
-# OpenCV, evaluate on the held-out set. About 50 min on 2 CPU cores (tools/yolo/README.md).
+# OpenCV, evaluate on the held-out set. About 70 min on 2 idle CPU cores (tools/yolo/README.md).
 #
-#   tools/yolo/reproduce.sh [DATA_DIR]          (MINUTES=35 ITERS= TRAIN_N=1200 TEST_N=150 JOBS=2)
+#   tools/yolo/reproduce.sh [DATA_DIR]          (ITERS=12500 STRIDE=4 MINUTES=45 TRAIN_N=1200 TEST_N=150 JOBS=2)
 #
-# ITERS=N trains exactly N iterations (the shipped run's count is in README.md) instead of filling
-# MINUTES of wall clock; with it the run is the same step for step whatever the machine's speed.
+# By default it trains the shipped model's schedule: 12,500 iterations (58 min of training on 2
+# idle cores), the same step for step whatever the machine's speed. ITERS= (empty) fills MINUTES of
+# wall clock instead.
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(cd "$HERE/../.." && pwd)
@@ -16,7 +17,8 @@ mkdir -p "$MODELS" "$WORK"
 SECONDS=0
 "$HERE/make_dataset.sh" "$DATA"
 echo "dataset: ${SECONDS} s"; SECONDS=0
-nice -n 5 /usr/bin/python3 "$HERE/train.py" --data "$DATA" --work "$WORK" --minutes "${MINUTES:-45}" ${ITERS:+--iters "$ITERS"} \
+ITERS=${ITERS-12500}
+nice -n 5 /usr/bin/python3 "$HERE/train.py" --data "$DATA" --work "$WORK" --stride "${STRIDE:-4}" --minutes "${MINUTES:-45}" ${ITERS:+--iters "$ITERS"} \
   --export "$MODELS/binpick_yolo.onnx" --names "$MODELS/binpick.names" --detections "$WORK/detections"
 echo "training + export + PyTorch evaluation: ${SECONDS} s"; SECONDS=0
 g++ -O2 -std=c++17 "$HERE/check_onnx.cpp" -o "$WORK/check_onnx" $(pkg-config --cflags --libs opencv4)

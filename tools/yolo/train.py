@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Trains, exports and evaluates graspflow's small bin-picking detector ("binpick_yolo").
 
-A YOLO-style, anchor-based, single-scale (stride 8) detector for the binpick_ur10e cell's
+A YOLO-style, anchor-based, single-scale (stride 4; --stride 8 for the first design) detector for the binpick_ur10e cell's
 eye-in-hand camera ([UR10e-binpick] §3.4-3.5: screws, a lighter and a marker pen in a bin), trained
 from scratch on CPU on images rendered by the project's simulator (tools/yolo/make_dataset.sh).
 
@@ -17,8 +17,8 @@ Input of the ONNX file (the C++ side must do exactly this; letterbox.cpp is the 
   canvas of grey (114, 114, 114) at left = (320 - nw) / 2, top = (320 - nh) / 2 (integer division),
   then blobFromImage(canvas, 1 / 255.0, {}, {}, swapRB = true): NCHW float in [0, 1], RGB as
   YOLOv5 (training itself runs on BGR canvases; the export swaps the stem's input channels).
-Output (YOLOv5's layout): one tensor [1, N, 5 + C], N = 40 * 40 * A rows (anchor-major: row =
-  a * 1600 + gy * 40 + gx), each (cx, cy, w, h, objectness, class_1 .. class_C); cx cy w h in pixels
+Output (YOLOv5's layout): one tensor [1, N, 5 + C], N = G * G * A rows, G = 320 / stride (80 for
+  the shipped stride 4; anchor-major: row = a * G^2 + gy * G + gx), each (cx, cy, w, h, objectness, class_1 .. class_C); cx cy w h in pixels
   of the 320 x 320 canvas, objectness and class scores already sigmoid'ed; score = obj * class.
 """
 import argparse
@@ -36,8 +36,7 @@ import torch.nn as nn
 import torch.nn.functional as F
 
 IMG = 320      # network input side, pixels
-STRIDE = 8     # the only output scale: screws are ~6 px thick at 320 px, a stride-8 cell is finer
-GRID = IMG // STRIDE
+STRIDES = (8, 4)   # the one output scale (--stride): 8 (40x40 cells) or 4 (80x80, finer boxes)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -168,44 +167,53 @@ class Detector(nn.Module):
     """Lean on purpose (~150 M multiply-adds at 320 px: it trains on 2 shared CPU cores): a 4x4
     stride-4 "patchify" stem (the parts are flat, untextured shapes; a 160x160 stage would cost a
     third of the net), a backbone to stride 32 (receptive field for the 13 cm marker pen, ~110 px at
-    320) and a top-down path (FPN-like: nearest upsample + concat) back to one stride-8 head."""
+    320) and a top-down path (FPN-like: nearest upsample + concat) back to one stride-8 head, or
+    (stride 4, shipped) one step further onto the stem's 80x80 features."""
 
-    def __init__(self, nc, anchors):
+    def __init__(self, nc, anchors, stride=8):
         super().__init__()
-        self.nc, self.na = nc, len(anchors)
+        assert stride in STRIDES, stride
+        self.nc, self.na, self.stride, self.grid = nc, len(anchors), stride, IMG // stride
         self.register_buffer("anchors", torch.tensor(anchors, dtype=torch.float32))  # (A, 2) canvas px
         self.s8 = nn.Sequential(ConvBN(3, 32, 4, 4), ConvBN(32, 48, 3, 2), Res(48))               # 80 -> 40
         self.s16 = nn.Sequential(ConvBN(48, 96, 3, 2), Res(96))                                   # 20x20
         self.s32 = nn.Sequential(ConvBN(96, 128, 3, 2), Res(128), ConvBN(128, 64, 1))             # 10x10
         self.up16 = nn.Sequential(ConvBN(96 + 64, 64, 1), ConvBN(64, 64, 3))                      # 20x20
         self.up8 = nn.Sequential(ConvBN(64 + 48, 32, 1), ConvBN(32, 32, 3))                       # 40x40
-        self.head = nn.Conv2d(32, self.na * (5 + nc), 1)
+        if stride == 4:
+            # one more top-down step onto the stem's 80x80 features (32 channels): a screw's box side
+            # is ~10 px at 320 px, where a pixel of error costs 0.1 of IoU
+            self.up4 = nn.Sequential(ConvBN(32 + 32, 24, 1), ConvBN(24, 24, 3))
+        self.head = nn.Conv2d(32 if stride == 8 else 24, self.na * (5 + nc), 1)
         # YOLOv5's bias init (Redmon's "prior"): objectness ~ 8 objects per 320^2 image, classes 1/nc,
         # so the first iterations are not spent unlearning a 0.5 objectness everywhere.
         b = self.head.bias.view(self.na, 5 + nc).detach()
-        b[:, 4] = math.log(8 / (GRID * GRID * self.na))
+        b[:, 4] = math.log(8 / (self.grid * self.grid * self.na))
         b[:, 5:] = math.log(0.6 / (nc - 0.99))
         self.head.bias = nn.Parameter(b.view(-1).clone())
 
     def forward(self, x):
-        """Raw head output (B, A, 40, 40, 5 + C), pre-sigmoid."""
-        p8 = self.s8(x)
+        """Raw head output (B, A, G, G, 5 + C), pre-sigmoid (G = 320 / stride)."""
+        stem = self.s8[0](x)
+        p8 = self.s8[1:](stem)
         p16 = self.s16(p8)
         p32 = self.s32(p16)
         u16 = self.up16(torch.cat([F.interpolate(p32, scale_factor=2.0, mode="nearest"), p16], 1))
         u8 = self.up8(torch.cat([F.interpolate(u16, scale_factor=2.0, mode="nearest"), p8], 1))
+        if self.stride == 4:
+            u8 = self.up4(torch.cat([F.interpolate(u8, scale_factor=2.0, mode="nearest"), stem], 1))
         p = self.head(u8)
         b, _, h, w = p.shape
         return p.view(b, self.na, 5 + self.nc, h, w).permute(0, 1, 3, 4, 2)
 
 
-def decode_terms(anchors, nc):
+def decode_terms(anchors, nc, stride):
     """Constants that turn sigmoid outputs s (1, N, 5 + C) into YOLOv5's decoded boxes as
     out = s * M + B + s * s * Q (three element-wise ops, which every ONNX reader has):
       cx = (2 s - 0.5 + gx) * stride,  cy likewise           (YOLOv5's centre, [-0.5, 1.5] of a cell)
       w  = (2 s)^2 * anchor_w,          h likewise            (at most 4 x the anchor)
       obj, classes = s."""
-    na, k = len(anchors), 5 + nc
+    na, k, GRID, STRIDE = len(anchors), 5 + nc, IMG // stride, stride
     gy, gx = torch.meshgrid(torch.arange(GRID, dtype=torch.float32), torch.arange(GRID, dtype=torch.float32), indexing="ij")
     M = torch.zeros(na, GRID, GRID, k)
     B = torch.zeros(na, GRID, GRID, k)
@@ -235,7 +243,7 @@ class Exported(nn.Module):
             stem = det.s8[0][0]
             stem.weight.data = stem.weight.data.flip(1).contiguous()
         self.det = det
-        M, B, Q = decode_terms(det.anchors, det.nc)
+        M, B, Q = decode_terms(det.anchors, det.nc, det.stride)
         self.register_buffer("M", M)
         self.register_buffer("B", B)
         self.register_buffer("Q", Q)
@@ -279,8 +287,11 @@ class YoloLoss:
 
     box_gain, obj_gain, cls_gain, anchor_t = 0.15, 3.0, 0.5, 4.0
 
-    def __init__(self, anchors, nc):
-        self.anchors, self.nc = anchors, nc
+    def __init__(self, anchors, nc, stride=8):
+        self.anchors, self.nc, self.stride = anchors, nc, stride
+        # objectness is a mean over all cells: at stride 4 (4x the cells) its gain is 4x, which keeps
+        # each cell's weight as at stride 8 (YOLOv5's per-layer balance does the same: 4x per octave)
+        self.obj_gain = YoloLoss.obj_gain * (8 / stride) ** 2
 
     def __call__(self, p, targets):
         bsz, na = p.shape[0], p.shape[1]
@@ -289,6 +300,7 @@ class YoloLoss:
         n = 0
         if len(targets):
             t = targets.clone()
+            STRIDE, GRID = self.stride, IMG // self.stride
             gxy, gwh = t[:, 2:4] / STRIDE, t[:, 4:6]
             ratio = gwh[:, None, :] / self.anchors[None]                      # (n, A, 2)
             ok = torch.max(ratio, 1 / ratio).max(2).values < self.anchor_t     # (n, A)
@@ -529,6 +541,8 @@ def main():
     ap.add_argument("--iters", type=int, default=0, help="train exactly this many iterations instead (reproduces a run's schedule)")
     ap.add_argument("--batch", type=int, default=16)
     ap.add_argument("--lr", type=float, default=2e-3)
+    ap.add_argument("--stride", type=int, default=4, choices=STRIDES,
+                    help="the output's stride (default 4: 80x80 cells, the shipped model; 8: 40x40, the first design)")
     ap.add_argument("--anchors", type=int, default=6, help="anchors per cell (k-means on the training boxes)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--threads", type=int, default=2)
@@ -559,7 +573,7 @@ def main():
 
     if args.eval:
         ck = torch.load(args.checkpoint or os.path.join(args.work, "last.pt"))
-        model = Detector(len(ck["classes"]), ck["anchors"])
+        model = Detector(len(ck["classes"]), ck["anchors"], ck.get("stride", 8))
         model.load_state_dict(ck["model"])
         test = read_set(os.path.join(args.data, "test"))
         write_reference(model.eval(), test[0], args.work, log)
@@ -587,9 +601,9 @@ def main():
 
     anchors, fit = kmeans_anchors(train, args.anchors, args.seed)
     log("anchors (w x h, canvas px): " + ", ".join(f"{w:.0f}x{h:.0f}" for w, h in anchors.tolist()) + f"  (mean best IoU {fit:.3f})")
-    model = Detector(len(classes), anchors.tolist())
-    log(f"model: {sum(p.numel() for p in model.parameters()) / 1e6:.3f} M parameters, output {GRID}x{GRID}x{model.na} rows")
-    loss_fn = YoloLoss(model.anchors, len(classes))
+    model = Detector(len(classes), anchors.tolist(), args.stride)
+    log(f"model: {sum(p.numel() for p in model.parameters()) / 1e6:.3f} M parameters, output {model.grid}x{model.grid}x{model.na} rows")
+    loss_fn = YoloLoss(model.anchors, len(classes), args.stride)
     # AdamW (decoupled decay 0.01, its usual value), none on BN and biases (YOLOv5's parameter
     # groups): a short from-scratch schedule converges much faster with Adam than with SGD.
     decay = [p for n, p in model.named_parameters() if p.ndim == 4]
@@ -637,7 +651,7 @@ def main():
     log(f"trained {it} iterations ({epoch} epochs, batch {args.batch}) in {(time.time() - t_start) / 60:.1f} min "
         f"(reproduce this schedule with --iters {it})")
     final = ema.ema
-    torch.save(dict(model=final.state_dict(), anchors=anchors.tolist(), classes=classes, iters=it, args=vars(args)),
+    torch.save(dict(model=final.state_dict(), anchors=anchors.tolist(), classes=classes, iters=it, stride=args.stride, args=vars(args)),
                os.path.join(args.work, "smoke.pt" if args.smoke else "last.pt"))
     if args.export:
         log(f"exported {args.export}: {export_onnx(final, args.export) / 1e6:.2f} MB")

@@ -456,6 +456,10 @@ Contract StationPickResource::describe() {
   c.param<double>("blocked_radius", 0.02, "m (base x-y) around a stopped descent's target within which targets are refused")
       .range(0, 1);
   c.param<int>("blocked_picks", 3, "picks for which the spot of a stopped descent is refused").range(0, 1000);
+  c.param<double>("blocked_time", 30.0,
+                  "s (the arm's clock) after which the spot of a stopped descent is tried again even without picks "
+                  "(when every part left is refused, no pick comes)")
+      .range(0, 3600);
   c.param<double>("step", 0.01, "m between Cartesian waypoints").range(0.001, 0.1);
   c.param<double>("jump_threshold", 0.2, "rad: largest joint change between waypoints (0: off)").at_least(0);
   c.param<double>("speed", 0.25, "fraction of the arm's joint velocity limits").range(0.01, 1);
@@ -509,6 +513,7 @@ std::shared_ptr<PickStrategy> StationPickResource::create(ResourceContext& ctx) 
   cfg.contact_time = p.get<double>("contact_time");
   cfg.blocked_radius = p.get<double>("blocked_radius");
   cfg.blocked_picks = p.get<int>("blocked_picks");
+  cfg.blocked_time = p.get<double>("blocked_time");
   cfg.path.step = p.get<double>("step");
   cfg.path.jump_threshold = p.get<double>("jump_threshold");
   cfg.speed_scale = p.get<double>("speed");

@@ -211,10 +211,10 @@ Eigen::Isometry3d StationPick::station_release_pose() const {
                    -Eigen::Vector3d::UnitZ(), down_side());
 }
 
-std::vector<Eigen::Vector3d> StationPick::blocked_spots() const {
+std::vector<Eigen::Vector3d> StationPick::blocked_spots(std::optional<std::int64_t> now_ns) const {
   std::vector<Eigen::Vector3d> v;
   for (const auto& b : blocked_)
-    if (picks_ < b.until) v.push_back(b.at);
+    if (!expired(b, now_ns)) v.push_back(b.at);
   return v;
 }
 
@@ -269,7 +269,8 @@ PickResult StationPick::on_target(PickCell& cell, const PickTarget& target) {
     return out;
   }
   // A spot where a descent was stopped at contact is not tried again for a while.
-  blocked_.erase(std::remove_if(blocked_.begin(), blocked_.end(), [&](const BlockedSpot& b) { return picks_ >= b.until; }),
+  const std::optional<std::int64_t> now = cell.arm.now_ns();
+  blocked_.erase(std::remove_if(blocked_.begin(), blocked_.end(), [&](const BlockedSpot& b) { return expired(b, now); }),
                  blocked_.end());
   for (const auto& b : blocked_) {
     if ((b.at - target.pose.translation()).head<2>().norm() <= cfg_.blocked_radius) {
@@ -277,6 +278,7 @@ PickResult StationPick::on_target(PickCell& cell, const PickTarget& target) {
       s.precision(3);
       s << "target at " << xyz(target.pose.translation()) << " is within " << cfg_.blocked_radius
         << " m of a descent that was stopped at contact; not tried again for " << b.until - picks_ << " more pick(s)";
+      if (b.until_ns && now) s << " or " << (*b.until_ns - *now) * 1e-9 << " s";
       return reject(s.str());
     }
   }
@@ -620,8 +622,11 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
       return station_blocked(out, s.str());
     }
     // In the bin the spot is refused for a while.
-    blocked_.push_back({target.pose.translation(), picks_ + 1 + cfg_.blocked_picks});
-    s << "; the spot is refused for " << cfg_.blocked_picks << " pick(s)";
+    const std::optional<std::int64_t> now = arm.now_ns();
+    std::optional<std::int64_t> until_ns;
+    if (now) until_ns = *now + static_cast<std::int64_t>(cfg_.blocked_time * 1e9);
+    blocked_.push_back({target.pose.translation(), picks_ + 1 + cfg_.blocked_picks, until_ns});
+    s << "; the spot is refused for " << cfg_.blocked_picks << " pick(s) or " << cfg_.blocked_time << " s";
     return finish(PickResult::Status::Done, Phase::Bin, s.str());
   }
   const GripperStatus closed = hand.status();

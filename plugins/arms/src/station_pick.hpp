@@ -24,8 +24,9 @@
 // With contact_force set, every descent onto a part is a guarded move: where the fingers meet
 // something on the way down (a neighbouring part under a jaw) the arm stops there, backs off along
 // the approach, closes nothing and goes back to the shot pose; in the bin, targets within
-// blocked_radius of that spot are refused for the next blocked_picks picks (the arm sink then takes
-// its next candidate), as the bin changes with every pick. On the station (one part on a flat
+// blocked_radius of that spot are refused for the next blocked_picks picks or blocked_time s,
+// whichever ends first (the arm sink then takes its next candidate), as the bin changes with every
+// pick. On the station (one part on a flat
 // plate: something is wrong there) the next frame tries again; a second stop there ends the cycle
 // (Stopped: the station needs a look, the graph a restart).
 //
@@ -101,7 +102,8 @@ struct StationPickConfig {
   double contact_force = 0;
   double contact_time = 0.02;
   double blocked_radius = 0.02;  // m (base x-y) around a blocked descent's target
-  int blocked_picks = 3;         // picks (of any outcome) for which the spot is refused
+  int blocked_picks = 3;         // picks (of any outcome) for which the spot is refused,
+  double blocked_time = 30;      // and at most this long (s, the arm's clock; when every part left is refused, no pick comes)
   double speed_scale = 0.25, acceleration_scale = 0.25;
   double period = 0.008;
   double motion_timeout = 60, gripper_timeout = 5;
@@ -169,15 +171,19 @@ class StationPick : public PickStrategy {
   std::optional<std::int64_t> motion_end_;  // arm clock at the end of the last motion
   struct BlockedSpot {
     Eigen::Vector3d at;
-    int until;  // refused while picks_ < until
+    int until;                             // refused while picks_ < until
+    std::optional<std::int64_t> until_ns;  // ... and while the arm's clock is before this
   };
+  bool expired(const BlockedSpot& b, const std::optional<std::int64_t>& now) const {
+    return picks_ >= b.until || (b.until_ns && now && *now >= *b.until_ns);
+  }
   std::vector<BlockedSpot> blocked_;
   int picks_ = 0;           // picks that ended (Done)
   int station_blocks_ = 0;  // descents onto the part on the station stopped at contact, since it was set down
 
  public:
-  // The spots refused now (for tests and logs).
-  std::vector<Eigen::Vector3d> blocked_spots() const;
+  // The spots refused now (for tests and logs; `now_ns`: the arm's clock, nullopt: picks only).
+  std::vector<Eigen::Vector3d> blocked_spots(std::optional<std::int64_t> now_ns = std::nullopt) const;
 };
 
 }  // namespace graspflow::arms

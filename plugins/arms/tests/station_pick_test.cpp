@@ -427,6 +427,14 @@ TEST(StationPick, ADescentStoppedAtContactBacksOffAndTheSpotWaits) {
   ASSERT_EQ(later.status, PickResult::Status::Done) << later.message;
   EXPECT_TRUE(later.holding);
   EXPECT_EQ(c.arm.guarded_motions(), 4);
+  // Without picks the spot is refused for blocked_time s of the arm's clock at most (when every
+  // part left is refused, no pick comes).
+  c.arm.block_guarded_motions(0.5);
+  ASSERT_NE(s.on_target(c.cell, screw(kInBin, 30, c.now())).message.find("stopped at contact"), std::string::npos);
+  EXPECT_EQ(s.on_target(c.cell, screw(kInBin, 30, c.now())).status, PickResult::Status::Rejected);
+  c.arm.now_ += static_cast<std::int64_t>((cfg.blocked_time + 0.1) * 1e9);
+  EXPECT_TRUE(s.blocked_spots(c.now()).empty());
+  EXPECT_EQ(s.on_target(c.cell, screw(kInBin, 30, c.now())).status, PickResult::Status::Done);
 
   // An arm that cannot stop at contact is refused at prepare, naming the parameter.
   struct Blind : ClockedArm {

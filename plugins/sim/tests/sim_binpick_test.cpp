@@ -32,6 +32,7 @@ struct Binpick {
     cfg.place_height = 0.05;
     cfg.held_width_tolerance = 0.004;
     cfg.contact_force = 30;  // guarded descents, as the graph's
+    cfg.contact_time = 2;
     cfg.blocked_picks = 1;
     // Two columns: the four screws go into two rows, so the second row's placings pass over the
     // first's standing screws (with place_approach_height 0.08 the held screw knocked one over).
