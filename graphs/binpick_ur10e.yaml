@@ -23,8 +23,9 @@ resources:
   # Every descent onto a part stops where the fingers press on something with 30 N for 2 s (a
   # jaw on a neighbour that does not give way): the arm backs off and that spot waits 3 picks or
   # 30 s (the sink then takes its next candidate). In the physics a jaw brushing past a part peaks
-  # at 6-25 N for under 30 ms, one pushing a part aside presses 30-65 N for up to 1.4 s; a jaw
-  # stalled on a part pressed 45-95 N for 18 s and 61 s, and the second stall had ended a whole run
+  # at 5-25 N (plugins/sim/tests/sim_binpick_test.cpp prints each descent's peak and time above
+  # 30 N); with the guard off, one pushing a part aside pressed 30-65 N for up to 1.4 s and a jaw
+  # stalled on a part 45-95 N for 18 s and 61 s, and the second stall had ended a whole run
   # with the arm faulted. (At 20 ms one bin stopped 15 descents that would have pushed through.)
   pick: {type: station_pick, params: {mode: "${mode}", bin_shot_tcp: [0.525, -0.25, 0.635, 0], station_shot_tcp: [0.525, 0.12, 0.635, 0],
                                       station_release_height: 0.006, place_grasp_offset: 0.015,

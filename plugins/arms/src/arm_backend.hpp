@@ -10,6 +10,7 @@
 // it is rebuilt.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -48,6 +49,21 @@ struct ContactStop {
   double force = 0;        // N at the tool (the fingers' contacts with the world in the simulation)
   double duration = 0.02;  // s above `force` (a finger brushing past a part is a spike, not a stop)
   bool enabled() const { return force > 0; }
+};
+
+// The ContactStop's rule, for the backends' waits: press(force, dt) with each new force reading
+// (dt: s since the previous one) is true once the force has stayed above stop.force for
+// stop.duration. It also keeps the peak force and the longest time above stop.force (for tests
+// and the sim's report).
+struct ContactWatch {
+  ContactStop stop;
+  double pressed = 0, longest = 0, peak = 0;
+  bool press(double force, double dt) {
+    peak = std::max(peak, force);
+    pressed = force > stop.force ? pressed + dt : 0.0;
+    longest = std::max(longest, pressed);
+    return stop.enabled() && pressed >= stop.duration;
+  }
 };
 
 // How a wait for a motion ended (an interrupt throws MotionInterrupted, a failure BackendError).

@@ -166,7 +166,7 @@ bool UrArm::do_wait_motion(double timeout_s, const Interrupt& interrupt) {
   // Program time: wall time times the controller's speed scaling, so a speed slider at 10 %
   // gives the motion ten times as long before it times out.
   double program_time = 0;
-  double pressed = 0;  // s the TCP force has been above contact_.force
+  ContactWatch watch{contact_};
   auto last = Clock::now();
   for (;;) {
     if (interrupt && interrupt()) return false;  // the caller stops the arm
@@ -188,8 +188,7 @@ bool UrArm::do_wait_motion(double timeout_s, const Interrupt& interrupt) {
     last = s.received;
     if (contact_.enabled() && seen_playing) {
       const double f = std::hypot(s.tcp_force[0] - force_zero_[0], s.tcp_force[1] - force_zero_[1], s.tcp_force[2] - force_zero_[2]);
-      pressed = f > contact_.force ? pressed + dt : 0.0;
-      if (pressed >= contact_.duration) {
+      if (watch.press(f, dt)) {
         stop();  // replaces the program with a stopj; the arm decelerates where it is
         // Until it is at rest (the next motion is planned from where it stands).
         const auto rest_deadline = after(cfg_.io_timeout);

@@ -203,16 +203,21 @@ void SimArm::send_guarded_trajectory(const JointTrajectory& traj, const arms::Co
   world_->with_data([&](mjModel*, mjData*) { stop_ = contact; });
 }
 
-double SimArm::contact_force(const mjModel* m, const mjData* d) const {
-  double sum = 0;
+template <class F>
+void SimArm::arm_contacts(const mjModel* m, const mjData* d, F&& visit) const {
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& c = d->contact[i];
     const bool a1 = m->body_rootid[m->geom_bodyid[c.geom1]] == arm_root_, a2 = m->body_rootid[m->geom_bodyid[c.geom2]] == arm_root_;
     if (a1 == a2) continue;  // the arm's own parts, or two others
     mjtNum f[6];
     mj_contactForce(m, d, i, f);
-    sum += std::abs(f[0]);  // the normal force (the contact frame's first axis)
+    visit(c, std::abs(f[0]));  // the normal force (the contact frame's first axis)
   }
+}
+
+double SimArm::contact_force(const mjModel* m, const mjData* d) const {
+  double sum = 0;
+  arm_contacts(m, d, [&](const mjContact&, double f) { sum += f; });
   return sum;
 }
 
@@ -234,22 +239,21 @@ bool SimArm::motion_done(const mjData* d) const {
 
 bool SimArm::do_wait_motion(double timeout_s, const arms::Interrupt& interrupt) {
   double remaining = 0;
-  world_->with_data([&](mjModel*, mjData* d) { remaining = traj_t0_ + traj_.duration() - d->time; });
+  arms::ContactWatch watch;
+  world_->with_data([&](mjModel*, mjData* d) {
+    remaining = traj_t0_ + traj_.duration() - d->time;
+    watch.stop = stop_;
+  });
   bool interrupted = false, blocked = false;
-  arms::ContactStop guard;
-  world_->with_data([&](mjModel*, mjData*) { guard = stop_; });
-  double pressed = 0;  // s the contact force has been above guard.force
   const bool done = world_->advance_until(
       [&](const mjModel* m, const mjData* d) {
         // Asked every 50 ms of simulation time: cheap, and prompt enough.
         if (interrupt && std::fmod(d->time, 0.05) < world_->timestep() && interrupt()) interrupted = true;
-        if (guard.enabled()) {
-          pressed = contact_force(m, d) > guard.force ? pressed + world_->timestep() : 0.0;
-          if (pressed >= guard.duration) blocked = true;
-        }
+        if (watch.stop.enabled() && watch.press(contact_force(m, d), world_->timestep())) blocked = true;
         return interrupted || blocked || motion_done(d);
       },
       std::max(0.0, remaining) + timeout_s);
+  if (watch.stop.enabled()) last_contact_ = watch;
   if (interrupted) return false;
   if (blocked) {
     // Hold where the arm met something and let it come to rest there (at most 0.5 s).
@@ -278,16 +282,12 @@ bool SimArm::do_wait_motion(double timeout_s, const arms::Interrupt& interrupt) 
         const char* b = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[geom]);
         return std::string(g ? g : b ? b : "?");
       };
-      for (int i = 0; i < d->ncon && touching.size() < 300; ++i) {
-        const mjContact& c = d->contact[i];
-        const int b1 = m->body_rootid[m->geom_bodyid[c.geom1]], b2 = m->body_rootid[m->geom_bodyid[c.geom2]];
-        if ((b1 == arm_root_) == (b2 == arm_root_)) continue;
-        mjtNum f[6];
-        mj_contactForce(m, d, i, f);
+      arm_contacts(m, d, [&](const mjContact& c, double f) {
+        if (touching.size() >= 300) return;
         char force[32];
-        std::snprintf(force, sizeof force, " (%.0f N)", std::abs(f[0]));
+        std::snprintf(force, sizeof force, " (%.0f N)", f);
         touching += (touching.empty() ? "" : ", ") + name(c.geom1) + " - " + name(c.geom2) + force;
-      }
+      });
       if (!touching.empty()) why << "; in contact: " << touching;
     });
     throw BackendError(why.str());

@@ -86,6 +86,8 @@ class SimArm : public arms::ArmBackend {
   bool can_stop_at_contact() const override { return true; }
   // That sum now, N.
   double contact_force();
+  // The last guarded motion's watch: its peak force and longest time above the stop's force.
+  const arms::ContactWatch& last_contact() const { return last_contact_; }
 
  protected:
   void send_trajectory(const JointTrajectory& traj) override;
@@ -98,6 +100,9 @@ class SimArm : public arms::ArmBackend {
   void control(mjData* d, double t);
   bool motion_done(const mjData* d) const;
   double contact_force(const mjModel* m, const mjData* d) const;
+  // Calls visit(contact, normal force N) for each contact between the arm's tree and anything else.
+  template <class F>
+  void arm_contacts(const mjModel* m, const mjData* d, F&& visit) const;
 
   std::shared_ptr<World> world_;
   SimArmConfig cfg_;
@@ -112,6 +117,7 @@ class SimArm : public arms::ArmBackend {
   bool have_traj_ = false;
   arms::ContactStop stop_;  // the running motion's (force 0: none)
   bool blocked_ = false;   // it stopped at contact
+  arms::ContactWatch last_contact_;
 };
 
 class SimGripper : public arms::GripperBackend {

@@ -57,7 +57,11 @@ struct Binpick {
   PickResult step(const std::string& id) {
     const double t0 = c.world->time();
     const PickResult r = strategy.on_target(cell, truth(id, 0.008));
-    std::printf("[%7.2f s] %s: %s\n", c.world->time(), id.c_str(), r.message.c_str());
+    // The descent's contact: how hard and how long a jaw pressed on something (the figures behind the
+    // graph's contact_force and contact_time).
+    const arms::ContactWatch& w = c.arm->last_contact();
+    std::printf("[%7.2f s] %s: %s (descent: peak %.1f N, %.3f s above %.0f N)\n", c.world->time(), id.c_str(),
+                r.message.c_str(), w.peak, w.longest, w.stop.force);
     if (const char* dir = std::getenv("BINPICK_FRAMES")) pictures(dir, id, t0);
     return r;
   }
