@@ -25,6 +25,8 @@ TEST(Undistort, CornersLandOnTheDistortionFreeProjection) {
       {"ROS file, alpha 1, mono8", "{calibration: '" + write_lens_file("lens_info.yaml", true) + "', alpha: 1}",
        "mono8", false},
       {"image's model, alpha 0.5, cubic", "{alpha: 0.5, interpolation: cubic}", "mono8", true},
+      {"OpenCV file, the calibrated K kept", "{calibration: '" + write_lens_file("lens_k.yaml", false) + "', keep_camera_matrix: true}",
+       "bgr8", false},
   };
   std::printf(
       "| undistort | pose | before: px from pinhole (rms / max) | after (rms / max) | new fx "
@@ -56,6 +58,12 @@ TEST(Undistort, CornersLandOnTheDistortionFreeProjection) {
                   out.camera->fx);
       EXPECT_GT(r0.rms, 1.0) << "the test lens hardly bends: it would not show an undistortion";
       EXPECT_LT(r1.rms, 0.15) << c.what << ", pose " << i;
+      if (c.params.find("keep_camera_matrix") != std::string::npos) {
+        const CameraModel calibrated = to_camera_model(lens_calibration());
+        EXPECT_EQ(out.camera->fx, calibrated.fx);
+        EXPECT_EQ(out.camera->cx, calibrated.cx);
+        EXPECT_EQ(out.camera->cy, calibrated.cy);
+      }
     }
   }
 }

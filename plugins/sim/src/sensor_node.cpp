@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -245,6 +246,34 @@ void SensorNode::stop(NodeContext&) {
   world_.reset();  // the world itself lives until the run's resources go
 }
 
+namespace {
+
+// Why `d` (k1 k2 p1 p2 k3) is not a lens over `camera`'s image, or "". Coefficients are judged by
+// what they do inside the field of view, not by size: a narrow lens's calibration has large,
+// mutually cancelling k2 and k3 ([UR10e-binpick] §3.2: k2 -2.81, k3 45.1 on a 12 mm lens, under
+// 0.3 % of radial distortion in the image). Over the image's half-diagonal the radial factor must
+// stay within 0.5..1.5 and the distorted radius keep growing (no fold: every pixel has one source).
+std::string lens_problem(const CameraModel& camera, const std::vector<double>& d) {
+  for (double k : d)
+    if (!std::isfinite(k)) return "coefficients must be finite (k1 k2 p1 p2 k3)";
+  if (std::abs(d[2]) > 0.1 || std::abs(d[3]) > 0.1) return "tangential coefficients p1, p2 beyond +-0.1";
+  const double x = std::max(camera.cx, camera.width - camera.cx) / camera.fx;
+  const double y = std::max(camera.cy, camera.height - camera.cy) / camera.fy;
+  const double r_max = 1.05 * std::hypot(x, y);
+  double last = 0;
+  for (int i = 1; i <= 200; ++i) {
+    const double r = r_max * i / 200, r2 = r * r, g = 1 + d[0] * r2 + d[1] * r2 * r2 + d[4] * r2 * r2 * r2;
+    char at[96];
+    std::snprintf(at, sizeof(at), " at %.0f %% of the image's half-diagonal", 100 * r / (r_max / 1.05));
+    if (g < 0.5 || g > 1.5) return "the radial distortion scales the image by " + std::to_string(g) + at + " (a lens: 0.5..1.5)";
+    if (r * g <= last) return std::string("the radial distortion folds the image back") + at;
+    last = r * g;
+  }
+  return "";
+}
+
+}  // namespace
+
 void ColourRealism::declare(Contract& c, const std::vector<double>& distortion, const std::string& source) {
   c.param<std::string>("realism", "ideal",
                        "ideal: the pinhole render with the constant noise of `noise`; realistic: the sensor model of "
@@ -267,8 +296,8 @@ void ColourRealism::start(const Params& p, const CameraModel& camera,
   on_ = p.get<std::string>("realism") == "realistic";
   if (!on_) return;
   distortion_ = p.get<std::vector<double>>("distortion");
-  for (double k : distortion_)
-    if (!(std::abs(k) < 2)) fail("distortion", "coefficients must be finite and within +-2 (k1 k2 p1 p2 k3)");
+  const std::string lens = lens_problem(camera, distortion_);
+  if (!lens.empty()) fail("distortion", lens);
   if (std::any_of(distortion_.begin(), distortion_.end(), [](double k) { return k != 0; }))
     distortion_maps(camera, distortion_, map_x_, map_y_);
   else

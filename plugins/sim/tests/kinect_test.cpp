@@ -310,6 +310,35 @@ TEST(SimMonoCameraRealistic, BlursAnObjectMovingInFrontOfAStillCameraAndNothingE
   EXPECT_EQ(cv::norm(sharp(floor), blurred(floor), cv::NORM_L1), 0.0) << "the still floor was blurred too";
 }
 
+// The lens is judged by what it does inside the image: the narrow lens of [UR10e-binpick] §3.2
+// (k2 -2.81, k3 45.1 at fovy 20 deg) moves the corners by under 2 px and is taken; the same
+// coefficients at fovy 90 deg fold the image, and a radial factor far from 1 is no lens: errors
+// naming the parameter.
+TEST(SimMonoCameraRealistic, ALensIsJudgedOverItsFieldOfView) {
+  const std::string paper = "distortion: [-0.015848, -2.8086, 0.00021425, 0.0038741, 45.146]";
+  const auto run = [](const std::string& extra) {
+    auto runner = sim_test::plugin_node("sim_mono_camera");
+    runner.resources(sim_test::world(sim_test::test_scene("moving_camera.xml")))
+        .params("{camera: still, count: 1, width: 160, height: 120, realism: realistic, masks: false, visibility: false, " +
+                extra + "}");
+    const auto result = runner.run();
+    return std::make_pair(result, runner.outputs("image").size());
+  };
+  const auto [narrow, frames] = run(paper + ", fovy: 20");
+  EXPECT_TRUE(narrow.ok) << narrow.error;
+  EXPECT_EQ(frames, 1u);
+  const auto wide = run(paper + ", fovy: 90").first;
+  EXPECT_FALSE(wide.ok);
+  EXPECT_NE(wide.error.find("distortion"), std::string::npos) << wide.error;
+  EXPECT_NE(wide.error.find("radial distortion"), std::string::npos) << wide.error;
+  const auto strong = run("distortion: [1.2, 0, 0, 0, 0], fovy: 90").first;
+  EXPECT_FALSE(strong.ok);
+  EXPECT_NE(strong.error.find("(a lens: 0.5..1.5)"), std::string::npos) << strong.error;
+  const auto tangential = run("distortion: [0, 0, 0.3, 0, 0]").first;
+  EXPECT_FALSE(tangential.ok);
+  EXPECT_NE(tangential.error.find("tangential"), std::string::npos) << tangential.error;
+}
+
 // Materials: the scene's declarations reach the geoms (geom before body before object); an object
 // without one is a warning naming it and the scene, with the default's values; a malformed or
 // dangling declaration is an error naming the numeric.

@@ -106,6 +106,7 @@ bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 int main(int argc, char** argv) {
   CLI::App app{"Writes N labelled frames (images, depth, JSON ground truth, YOLO labels) of a sim cell"};
   std::string scene, camera = "kinect", node_type = "sim_rgbd_camera", out_dir, plugin_dir, encoding = "mono8";
+  std::string undistort_file;
   int count = 10, width = 0, height = 0;
   std::int64_t seed = 0;
   double pose_jitter = 0, yaw_jitter = 0, light_jitter = 0, texture_jitter = 0, noise = 0, rgb_noise = 0, settle = 0.0, min_visible = 0.2;
@@ -139,6 +140,11 @@ int main(int argc, char** argv) {
       ->expected(4)
       ->needs("--arm");
   app.add_option("--set", sets, "KEY=VALUE: a parameter of the world or the camera node (world.keep_apart=true)");
+  app.add_option("--undistort", undistort_file,
+                 "calibration file: the frames go through the calibration plugin's undistort node (the calibrated K "
+                 "kept, so the labels of the distortion-free ground truth fit), as a graph on a real lens runs; with "
+                 "--set camera.realism=realistic")
+      ->check(CLI::ExistingFile);
   app.add_option("--plugin-path", plugin_dir, "directory of libgraspflow_sim.so (default: the search path)");
   app.add_option("--out", out_dir, "output directory")->required();
   CLI11_PARSE(app, argc, argv);
@@ -146,6 +152,10 @@ int main(int argc, char** argv) {
   fs::create_directories(out_dir);
   std::vector<std::string> classes;
   const bool rgbd = node_type == "sim_rgbd_camera";
+  if (rgbd && !undistort_file.empty()) {
+    std::fprintf(stderr, "--undistort: for mono cameras (the depth images would keep their distortion)\n");
+    return 2;
+  }
   const std::string image_port = "image";
   const double fps = settle > 0 ? 1.0 / settle : 30.0;
   graspflow::print_progress(0, count);
@@ -167,7 +177,12 @@ int main(int argc, char** argv) {
                             fs::absolute(scene).string() + "', pose_jitter: " + std::to_string(pose_jitter) +
                             ", yaw_jitter: " + std::to_string(yaw_jitter) + ", light_jitter: " + std::to_string(light_jitter) +
                             ", texture_jitter: " + std::to_string(texture_jitter) + "}}\nnodes:\n  camera: {type: " + node_type +
-                            ", params: " + params + "}}\nedges: []\n";
+                            ", params: " + params + "}}\n" +
+                            (undistort_file.empty()
+                                 ? std::string("edges: []\n")
+                                 : "  undistort: {type: undistort, params: {calibration: '" +
+                                       fs::absolute(undistort_file).string() +
+                                       "', keep_camera_matrix: true}}\nedges: [camera.image -> undistort.image]\n");
   std::vector<std::string> fixed = sets;
   if (!shot_tcp.empty()) {
     try {
@@ -200,7 +215,7 @@ int main(int argc, char** argv) {
       first_camera.reset();
       graspflow::RunOptions run;
       run.threads = 1;
-      run.observe["camera." + image_port] = [&](const graspflow::Packet& p) { image_packet = p; };
+      run.observe[(undistort_file.empty() ? "camera." : "undistort.") + image_port] = [&](const graspflow::Packet& p) { image_packet = p; };
       run.observe["camera.ground_truth"] = [&](const graspflow::Packet& p) {
         truth_packet = p;
         if (!first_camera) first_camera = p.get<graspflow::GroundTruth>().world_T_sensor;

@@ -37,6 +37,7 @@ class Undistort : public Node {
   cv::Mat map_x_, map_y_;
   bool identity_ = false;  // the model has no distortion: images pass unchanged
   double alpha_ = 0;
+  bool keep_camera_matrix_ = false;
   int interpolation_ = 1;
 };
 

@@ -60,6 +60,10 @@ Contract Undistort::describe() {
                   "cv::getOptimalNewCameraMatrix's free scaling: 0 keeps only valid pixels (crops), 1 keeps every "
                   "input pixel (black borders)")
       .range(0, 1);
+  c.param<bool>("keep_camera_matrix", false,
+                "true: the new camera is the calibrated one without its distortion (same K, as cv::undistort; "
+                "pixels whose source lies outside the input are black), so pixel coordinates keep their meaning "
+                "(labels drawn on ideal images); `alpha` is then unused");
   declare_interpolation(c);
   return c;
 }
@@ -67,6 +71,7 @@ Contract Undistort::describe() {
 void Undistort::start(NodeContext& ctx) {
   const Params& p = ctx.params();
   alpha_ = p.get<double>("alpha");
+  keep_camera_matrix_ = p.get<bool>("keep_camera_matrix");
   interpolation_ = interpolation_flag(p.get<std::string>("interpolation"));
   file_ = p.get<std::string>("calibration");
   from_file_ = !file_.empty();
@@ -100,7 +105,7 @@ void Undistort::prepare(const CameraModel& model) {
   const cv::Mat K = camera_matrix(model);
   const cv::Mat dist = cv::Mat(model.distortion, true).reshape(1, 1);
   const cv::Size size(model.width, model.height);
-  const cv::Mat new_K = cv::getOptimalNewCameraMatrix(K, dist, size, alpha_, size);
+  const cv::Mat new_K = keep_camera_matrix_ ? K : cv::getOptimalNewCameraMatrix(K, dist, size, alpha_, size);
   // Float maps rather than the fixed-point CV_16SC2 ones: the depth's nearest-neighbour lookup
   // rounds them exactly, and the images keep OpenCV's full sub-pixel table.
   cv::initUndistortRectifyMap(K, dist, cv::noArray(), new_K, size, CV_32FC1, map_x_, map_y_);
