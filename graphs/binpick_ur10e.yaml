@@ -3,7 +3,8 @@ description: UR10e + OnRobot RG6 with a wrist camera picks the parts from the bi
 # graspflow run graphs/binpick_ur10e.yaml --stats             one bin, the parts as the scene has them
 # graspflow run graphs/binpick_ur10e.yaml --set seed=3 --set pose_jitter=0.03 --set yaw_jitter=180
 # graspflow run graphs/binpick_ur10e.yaml --set depth=two_shot --set pick.two_shot=true   the two-shot variant
-args: {seed: 0, pose_jitter: 0.0, yaw_jitter: 0.0, fps: 5, mode: station, depth: floor}
+# graspflow run graphs/binpick_ur10e.yaml --set realism=ideal    the wrist camera as a pinhole render
+args: {seed: 0, pose_jitter: 0.0, yaw_jitter: 0.0, fps: 5, mode: station, depth: floor, realism: realistic}
 include: [binpick_ur10e/cell.yaml, binpick_ur10e/perception.yaml, binpick_ur10e/arm_sim.yaml, "binpick_ur10e/depth_${depth}.yaml"]
 resources:
   # The shot poses put the wrist camera (75 mm along the flange's x) over the bin's and the

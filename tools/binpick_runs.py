@@ -7,7 +7,7 @@ and over all bins, as a markdown table (docs/setups/binpick_ur10e.md).
                         [--set KEY=VALUE ...] [--out DIR] [--tabulate]
 
 Each run: `graspflow run graphs/binpick_ur10e.yaml --set seed=S --set pose_jitter=0.03
---set yaw_jitter=180 --set camera.count=FRAMES` (the scene's 8 parts, 6 screws, a lighter and a
+--set yaw_jitter=180 --set wrist.count=FRAMES` (the scene's 8 parts, 6 screws, a lighter and a
 marker pen, moved by up to 3 cm and turned at random; 2000 frames at 5 Hz are 400 s of the
 cell), its report JSON and log kept under DIR. The table counts per bin the parts placed right,
 those placed wrong (head up, head the wrong way), the picks that closed on two parts and were
@@ -30,7 +30,7 @@ def run(build, seed, frames, sets, out):
     """Runs one bin; its report JSON and log go under `out`."""
     cmd = [os.path.join(build, "bin", "graspflow"), "run", os.path.join(HERE, "graphs", "binpick_ur10e.yaml"),
            "--report", os.path.join(out, "bin_%02d.json" % seed), "--set", "seed=%d" % seed,
-           "--set", "pose_jitter=0.03", "--set", "yaw_jitter=180", "--set", "camera.count=%d" % frames]
+           "--set", "pose_jitter=0.03", "--set", "yaw_jitter=180", "--set", "wrist.count=%d" % frames]
     for s in sets:
         cmd += ["--set", s]
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)

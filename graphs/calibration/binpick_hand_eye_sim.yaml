@@ -9,8 +9,11 @@ resources:
   ur10e: {type: sim_arm, params: {world: world, model: ur10e, tcp_offset: 0.225,
                                   workspace_min: [-0.4, -1.0, 0.12], workspace_max: [1.2, 1.0, 1.4]}}
 nodes:
-  # The wrist camera (IDS UI-5480CP at 640x480, fovy 19.96 deg) with 2 grey levels of noise.
-  camera: {type: sim_mono_camera, params: {world: world, camera: eye_in_hand, fps: 4, noise: 2, masks: false, visibility: false}}
+  # The wrist camera (IDS UI-5480CP at 640x480, fovy 19.96 deg) as graphs/binpick_ur10e/cell.yaml
+  # has it by default: realistic, through the lens of [UR10e-binpick] §3.2 (the coefficients the
+  # calibration is to find; the cell's graph lists the same).
+  camera: {type: sim_mono_camera, params: {world: world, camera: eye_in_hand, fps: 4, masks: false, visibility: false,
+                                           realism: realistic, distortion: [-0.015848, -2.8086, 0.00021425, 0.0038741, 45.146]}}
   capture:
     type: hand_eye_capture
     params:

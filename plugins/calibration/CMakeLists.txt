@@ -57,7 +57,7 @@ if(GRASPFLOW_BUILD_TESTS)
   # The captures on simulated cells through the CLI, then the offline verbs: the binpick_ur10e
   # wrist camera's automatic hand-eye, the handover rig's ToF <-> lab camera.
   graspflow_add_test(calibration_sim_test SOURCES tests/hand_eye_capture_test.cpp tests/rig_capture_test.cpp
-                     LIBS opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json LABELS calibration sim)
+                     LIBS opencv_core opencv_calib3d opencv_imgcodecs nlohmann_json::nlohmann_json LABELS calibration sim)
   target_compile_definitions(calibration_sim_test PRIVATE GRASPFLOW_CALIBRATE="$<TARGET_FILE:graspflow-calibrate>")
   add_dependencies(calibration_sim_test graspflow-calibrate graspflow_calibration graspflow_sim)
 endif()

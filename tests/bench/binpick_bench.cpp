@@ -120,8 +120,8 @@ void record_shots(int bins) {
       "edges:\n  - camera.image -> probe.image\n";
   for (int seed = 0; seed < bins; ++seed) {
     gf::LoadOptions lo;
-    lo.overrides = {"seed=" + std::to_string(seed), "pose_jitter=0.03", "yaw_jitter=180", "camera.masks=false",
-                    "camera.visibility=false"};
+    lo.overrides = {"seed=" + std::to_string(seed), "pose_jitter=0.03", "yaw_jitter=180", "wrist.masks=false",
+                    "wrist.visibility=false"};
     const auto cell = graspflow::bench::checked(gf::load_graph_text(text, "binpick_bench (render)", registry(), lo,
                                                   std::string(GRASPFLOW_SOURCE_DIR) + "/tests/bench"),
                               "graphs/binpick_ur10e/cell.yaml");

@@ -4,6 +4,7 @@
 #
 #   tools/yolo/make_dataset.sh OUT_DIR            (run from anywhere; paths are the repo's)
 #   TRAIN_N=1200 STATION_N=100 TEST_N=150 TEST_STATION_N=20 JOBS=2 tools/yolo/make_dataset.sh OUT_DIR
+#   REALISM=realistic tools/yolo/make_dataset.sh OUT_DIR   (the wrist camera as the cell has it by default)
 #
 # OUT_DIR/train/sK      shard K of the bin frames, seeds 1 .. TRAIN_N (frame i of the set: seed 1 + i)
 # OUT_DIR/train/st_P    STATION_N station frames with part P alone on the station, seeds 2000001 .. (screw),
@@ -44,12 +45,24 @@ OUT=$(cd "$OUT" && pwd)
 COMMON=(--scene "$ROOT/plugins/sim/scenes/binpick_ur10e.xml" --node sim_mono_camera --camera eye_in_hand
         --encoding bgr8 --yaw-jitter 180 --light-jitter 0.3 --texture-jitter 0.2 --noise 2 --settle 0.5
         --arm ur10e --tcp-offset 0.225)
+# REALISM=realistic: the camera as graphs/binpick_ur10e/cell.yaml has it by default (the lens of
+# [UR10e-binpick] §3.2, noise by brightness, exposure drift; docs/simulator.md) and its frames
+# undistorted with the cell's calibration, the calibrated K kept, as the cell's `camera` node does;
+# the realistic model replaces --noise. ideal (the default): the pinhole render with --noise.
+REALISM=${REALISM:-ideal}
+case $REALISM in
+  ideal) ;;
+  realistic) COMMON+=(--set camera.realism=realistic --set "camera.distortion=[-0.015848, -2.8086, 0.00021425, 0.0038741, 45.146]"
+                      --undistort "$ROOT/graphs/calibration/binpick_camera.yaml") ;;
+  *) echo "REALISM must be ideal or realistic, not '$REALISM'" >&2; exit 2 ;;
+esac
 BIN=(--pose-jitter 0.06 --shot-tcp 0.525 -0.25 0.635 0)
 STATION=(--pose-jitter 0.04 --shot-tcp 0.525 0.12 0.635 0)
 PARTS=(screw_0 lighter marker)
 
 render() {  # render DIR SEED COUNT ARGS...
   local dir=$1 seed=$2 n=$3; shift 3
+  (( n > 0 )) || return 0   # a set of 0 frames (TRAIN_N=0 ...: only the held-out sets) is not made
   mkdir -p "$dir"
   "$SIM" "${COMMON[@]}" "$@" --seed "$seed" --count "$n" --out "$dir" > "$dir/render.log" 2>&1 || { tail -5 "$dir/render.log"; return 1; }
 }
@@ -89,6 +102,7 @@ run_queue
 # One flat held-out station folder (graspflow yolo-detect and eval-detections read one folder).
 i=0
 for k in 0 1 2; do
+  [[ -d "$OUT/test_station/p$k" ]] || continue
   for f in "$OUT/test_station/p$k"/[0-9]*.png; do
     stem=$(printf %06d $i); i=$((i + 1))
     for ext in png txt obb.txt json; do mv "${f%.png}.$ext" "$OUT/test_station/$stem.$ext"; done
@@ -102,12 +116,14 @@ t1=$(date +%s.%N)
 # One-line build of the letterbox helper against the system OpenCV (as check_onnx.cpp).
 g++ -O2 -std=c++17 "$HERE/letterbox.cpp" -o "$OUT/bin/letterbox" $(pkg-config --cflags --libs opencv4)
 for d in "$OUT"/train/* "$OUT/test" "$OUT/test_station"; do
+  [[ -d $d ]] || continue
   "$OUT/bin/letterbox" 320 "$d/letterbox320.u8" "$d"/[0-9]*.png > "$d/letterbox320.txt"
 done
 t2=$(date +%s.%N)
 awk -v a="$t0" -v b="$t1" -v c="$t2" 'BEGIN { printf "timing: rendering %.1f s, letterbox %.1f s\n", b - a, c - b }'
-grep -h "drawn again" "$OUT"/train/*/render.log "$OUT"/test/render.log "$OUT"/test_station/render_p*.log | sed 's/^/  /'
+grep -h "drawn again" "$OUT"/train/*/render.log "$OUT"/test/render.log "$OUT"/test_station/render_p*.log 2>/dev/null | sed "s/^/  /" || true
 for d in "$OUT"/train/* "$OUT/test_station"; do
+  [[ -d $d ]] || continue
   cmp -s "$OUT/test/classes.txt" "$d/classes.txt" || { echo "classes differ between $OUT/test and $d"; exit 1; }
 done
 echo "classes: $(paste -sd' ' "$OUT/test/classes.txt")"
