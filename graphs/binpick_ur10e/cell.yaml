@@ -21,7 +21,9 @@ nodes:
                                           calibration: ../calibration/binpick_camera.yaml}}
   # The images as the graph uses them: undistorted with the calibration the frames carry, the
   # calibrated K kept (a pixel means what it meant on the renders the detector was trained on).
-  camera: {type: undistort, params: {keep_camera_matrix: true}}
+  # Lanczos: a bilinear remap softens the screws' thread, whose edges tell their head (on 40
+  # bin frames 79 % of the screws' heads right against 90 %; 97 % with no remap at all).
+  camera: {type: undistort, params: {keep_camera_matrix: true, interpolation: lanczos4}}
 frames:
   - {parent: world, child: base_link, translation: [0, 0, 0.8]}
   - {parent: tool0, child: camera_optical, file: ../calibration/binpick_hand_eye.yaml, key: T}

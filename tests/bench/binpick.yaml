@@ -11,5 +11,5 @@ include: [../../graphs/binpick_ur10e/perception.yaml]
 nodes:
   camera: {type: binpick_image_replay}
 frames:
-  - {parent: base_link, child: camera_optical, translation: [0.674959539, -0.249972614, 0.860713276],
-     quaternion: [0.999999931, -0.000029063, 0.000218931, -0.000298766]}
+  - {parent: base_link, child: camera_optical, translation: [0.674966889, -0.249964762, 0.860593818],
+     quaternion: [0.999999163, -0.000021937, 0.001291625, -0.000066543]}

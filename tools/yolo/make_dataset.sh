@@ -3,8 +3,9 @@
 # letterboxes them for tools/yolo/train.py.
 #
 #   tools/yolo/make_dataset.sh OUT_DIR            (run from anywhere; paths are the repo's)
-#   TRAIN_N=1200 STATION_N=100 TEST_N=150 TEST_STATION_N=20 JOBS=2 tools/yolo/make_dataset.sh OUT_DIR
+#   TRAIN_N=1200 STATION_N=100 TEST_N=150 TEST_STATION_N=20 JOBS=2 REALISM=ideal tools/yolo/make_dataset.sh OUT_DIR
 #   REALISM=realistic tools/yolo/make_dataset.sh OUT_DIR   (the wrist camera as the cell has it by default)
+#   TRAIN_N=0 STATION_N=0 REALISM=realistic tools/yolo/make_dataset.sh OUT_DIR   (only the held-out sets)
 #
 # OUT_DIR/train/sK      shard K of the bin frames, seeds 1 .. TRAIN_N (frame i of the set: seed 1 + i)
 # OUT_DIR/train/st_P    STATION_N station frames with part P alone on the station, seeds 2000001 .. (screw),
@@ -47,8 +48,10 @@ COMMON=(--scene "$ROOT/plugins/sim/scenes/binpick_ur10e.xml" --node sim_mono_cam
         --arm ur10e --tcp-offset 0.225)
 # REALISM=realistic: the camera as graphs/binpick_ur10e/cell.yaml has it by default (the lens of
 # [UR10e-binpick] §3.2, noise by brightness, exposure drift; docs/simulator.md) and its frames
-# undistorted with the cell's calibration, the calibrated K kept, as the cell's `camera` node does;
-# the realistic model replaces --noise. ideal (the default): the pinhole render with --noise.
+# undistorted with the cell's calibration, the calibrated K kept, as the cell's `camera` node does
+# (bilinear here, Lanczos in the cell: at the detector's 320 px input the two give the same
+# scores, tools/yolo/README.md); the realistic model replaces --noise.
+# ideal (the default: the shipped model's training set): the pinhole render with --noise.
 REALISM=${REALISM:-ideal}
 case $REALISM in
   ideal) ;;

@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -180,4 +183,58 @@ TEST(SimDataset, AFrameWhosePhysicsWasResetIsDrawnAgain) {
   EXPECT_NE(bytes(out.string() + ".log").find("the physics was reset in 4 draws"), std::string::npos);
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
+}
+
+// --undistort: the realistic camera's frames through a strong lens (k1 -0.28, OpenCV's sample
+// camera) come back close to the pinhole render the labels describe, with the calibrated K on them;
+// without it they stay bent. The ur5 cell's overview camera at 160 x 120, each set one frame of
+// the same world; the images compared after a blur (the realistic noise differs from the ideal).
+TEST(SimDataset, UndistortBringsARealisticLensBackToTheLabelsPinhole) {
+  const fs::path base = fs::temp_directory_path() / "graspflow_sim_dataset_test_undistort";
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const auto set = [&](const std::string& name, const std::string& extra, const std::string& node = "sim_mono_camera") {
+    const fs::path out = base / name;
+    const std::string cmd = std::string(SIM_DATASET_TOOL) + " --scene '" + sim_test::scene("binpick_ur10e.xml") +
+                            "' --node " + node + " --camera overview --encoding bgr8 --count 1 --width 160 --height 120"
+                            " --plugin-path '" GRASPFLOW_PLUGIN_DIR "' --out '" + out.string() + "' " + extra + " > '" +
+                            out.string() + ".log' 2>&1";
+    const int status = std::system(cmd.c_str());
+    return std::make_pair(WIFEXITED(status) ? WEXITSTATUS(status) : -1, out);
+  };
+  const auto [ideal_status, ideal] = set("ideal", "");
+  ASSERT_EQ(ideal_status, 0);
+  const auto cam = nlohmann::json::parse(bytes(ideal / "000000.json"))["camera"];
+  const std::string lens = "-0.28088, 0.02518, 0.00122, -0.00014, 0.16344";
+  const fs::path calibration = base / "lens.yaml";
+  {
+    std::ofstream f(calibration);
+    f << std::setprecision(17) << "%YAML:1.0\n---\nimage_width: 160\nimage_height: 120\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+         "   dt: d\n   data: [ "
+      << cam["fx"].get<double>() << ", 0., " << cam["cx"].get<double>() << ", 0., " << cam["fy"].get<double>() << ", "
+      << cam["cy"].get<double>() << ", 0., 0., 1. ]\ndistortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n"
+         "   dt: d\n   data: [ " << lens << " ]\n";
+  }
+  const std::string realistic = "--set camera.realism=realistic --set 'camera.distortion=[" + lens + "]'";
+  const auto [bent_status, bent] = set("bent", realistic);
+  const auto [straight_status, straight] = set("straight", realistic + " --undistort '" + calibration.string() + "'");
+  ASSERT_EQ(bent_status, 0) << bytes(bent.string() + ".log");
+  ASSERT_EQ(straight_status, 0) << bytes(straight.string() + ".log");
+  const auto grey = [](const fs::path& png) {
+    cv::Mat g = cv::imread(png.string(), cv::IMREAD_GRAYSCALE), f;
+    g.convertTo(f, CV_32F);
+    cv::GaussianBlur(f, f, cv::Size(5, 5), 1.5);
+    return f(cv::Rect(8, 8, 144, 104)).clone();  // clear of the undistorted image's black rim
+  };
+  const cv::Mat reference = grey(ideal / "000000.png");
+  const double before = cv::norm(grey(bent / "000000.png"), reference, cv::NORM_L1) / reference.total();
+  const double after = cv::norm(grey(straight / "000000.png"), reference, cv::NORM_L1) / reference.total();
+  std::printf("mean |realistic - ideal| after a blur: %.2f grey levels through the lens, %.2f undistorted\n", before, after);
+  EXPECT_LT(after, 0.7 * before);
+  const auto straight_cam = nlohmann::json::parse(bytes(straight / "000000.json"))["camera"];
+  EXPECT_NEAR(straight_cam["fx"].get<double>(), cam["fx"].get<double>(), 1e-9) << "the calibrated K is kept";
+  EXPECT_EQ(bytes(straight / "000000.txt"), bytes(ideal / "000000.txt")) << "the labels are the pinhole's";
+  // A depth camera's depth would keep its distortion: refused.
+  EXPECT_EQ(set("rgbd", "--undistort '" + calibration.string() + "'", "sim_rgbd_camera").first, 2);
+  fs::remove_all(base);
 }

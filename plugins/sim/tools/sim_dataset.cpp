@@ -20,6 +20,9 @@
 // pose a graph moves the arm to (station_pick's bin_shot_tcp / station_shot_tcp: TCP at x, y, z in
 // the arm's base frame, which is the scene's world frame, pointing down, turned by yaw). --set passes
 // any other parameter of the world or the camera (world.keep_apart=true, world.place=[...]).
+// --undistort FILE adds the calibration plugin's undistort node (FILE's K kept) after the camera:
+// a realistic camera's frames through its lens, undistorted as a graph on that lens would, with
+// the labels of the distortion-free ground truth.
 //
 // A frame whose physics blew up (MuJoCo resets an unstable model to its initial state: the arm
 // leaves the shot pose and the camera sees something else) is drawn again with another world seed
