@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The shipped binpick detector end to end: render the sets, train, export, check the ONNX file with
-# OpenCV, evaluate on the held-out set. About 75 min on 2 idle CPU cores (tools/yolo/README.md).
+# OpenCV, evaluate on the held-out set. About 70 min on 2 idle CPU cores (tools/yolo/README.md).
 #
-#   tools/yolo/reproduce.sh [DATA_DIR]   (ITERS=12500 STRIDE=4 MINUTES=45 REALISM=realistic TRAIN_N=2000 TEST_N=150 JOBS=2)
+#   tools/yolo/reproduce.sh [DATA_DIR]          (ITERS=12500 STRIDE=4 MINUTES=45 TRAIN_N=1200 TEST_N=150 JOBS=2)
 #
 # By default it trains the shipped model's schedule: 12,500 iterations (58 min of training on 2
 # idle cores), the same step for step whatever the machine's speed. ITERS= (empty) fills MINUTES of
