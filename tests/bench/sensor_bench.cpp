@@ -3,7 +3,12 @@
 // constant noise) and with `realism: realistic` (the Kinect v2 model, docs/simulator.md), in the
 // same run, alternating in random order. Per frame: render, ground truth (masks and visibility,
 // as the cell computes them), the sensor model. The table gives ms per frame, the spread, and the
-// realistic / ideal ratio of paired repetitions. Nothing is asserted.
+// realistic / ideal ratio of paired repetitions. Then a moving camera (plugins/sim/tests/scenes/
+// moving_camera.xml: a 640x480 mono camera flying over a checkerboard at 1 m/s, 0.5 m up, 60 of
+// its 80 frames in motion: ~12 px of image motion in a 10 ms exposure), where the realistic model
+// blurs each frame: with the samples warped from the frame's render (`blur: warp`, the default)
+// and rendered one by one (`blur: render`), each against the ideal camera without noise (the
+// render alone). Nothing is asserted.
 //   sensor_bench [--quick] [--frames N (default 30)] [google benchmark flags]
 #include <benchmark/benchmark.h>
 
@@ -57,8 +62,36 @@ void run_camera(benchmark::State& state, const std::string& realism) {
   }
 }
 
+// The moving rig's camera: 80 frames at 100 fps from t = 0 (it flies from 0.2 s to 0.8 s).
+void run_moving(benchmark::State& state, const std::string& realism, const std::string& blur) {
+  const std::string yaml = "graph: sensor_bench_moving\nresources:\n  world: {type: sim_world, params: {scene: '" +
+                           std::string(GRASPFLOW_SOURCE_DIR) +
+                           "/plugins/sim/tests/scenes/moving_camera.xml'}}\nnodes:\n  camera: {type: sim_mono_camera, params: "
+                           "{body: rig, fovy: 45, offset: [0, 0, 0, 180, 0, 0], fps: 100, count: " +
+                           std::to_string(g_quick ? 3 : 80) + ", seed: 3, realism: " + realism + ", blur: " + blur +
+                           ", noise: 0, encoding: bgr8}}\n";
+  for (auto _ : state) {
+    const auto graph = graspflow::bench::checked(gf::load_graph_text(yaml, "sensor_bench_moving.yaml", registry()), "the moving camera graph");
+    gf::RunOptions ro;
+    ro.threads = 1;
+    ro.on_log = [](const std::string&, gf::LogLevel, const std::string&) {};
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = gf::run_graph(*graph, ro);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!r.ok) {
+      state.SkipWithError(r.error.c_str());
+      return;
+    }
+    state.SetIterationTime(s);
+    g_seconds[g_current].push_back(s);
+  }
+}
+
 void BM_Kinect_Ideal(benchmark::State& s) { run_camera(s, "ideal"); }
 void BM_Kinect_Realistic(benchmark::State& s) { run_camera(s, "realistic"); }
+void BM_Moving_Ideal(benchmark::State& s) { run_moving(s, "ideal", "warp"); }
+void BM_Moving_RealisticWarp(benchmark::State& s) { run_moving(s, "realistic", "warp"); }
+void BM_Moving_RealisticRender(benchmark::State& s) { run_moving(s, "realistic", "render"); }
 
 void print_table() {
   using graspflow::bench::cv_percent;
@@ -75,6 +108,20 @@ void print_table() {
     const double r = graspflow::bench::paired_ratio(g_seconds["BM_Kinect_Realistic"], g_seconds["BM_Kinect_Ideal"], cv);
     std::printf("%-24s %9.2fx %6.1f%%  (paired repetitions; the budget is 1.5x)\n", "realistic / ideal", r, cv);
   }
+  if (g_seconds["BM_Moving_Ideal"].empty()) return;
+  const double m = g_quick ? 3 : 80;
+  std::printf("\nmoving 640x480 mono camera, %.0f frames per run (60 of 80 blurred), 1 thread\n", m);
+  std::printf("%-28s %10s %7s\n", "run (same process)", "ms/frame", "cv");
+  for (const char* name : {"BM_Moving_Ideal", "BM_Moving_RealisticWarp", "BM_Moving_RealisticRender"})
+    if (!g_seconds[name].empty())
+      std::printf("%-28s %10.1f %6.1f%%\n", name + 3, 1e3 * median(g_seconds[name]) / m, cv_percent(g_seconds[name]));
+  for (const char* name : {"BM_Moving_RealisticWarp", "BM_Moving_RealisticRender"})
+    if (!g_seconds[name].empty()) {
+      double cv = 0;
+      const double r = graspflow::bench::paired_ratio(g_seconds[name], g_seconds["BM_Moving_Ideal"], cv);
+      std::printf("%-28s %9.2fx %6.1f%%  (paired repetitions; the budget is 1.5x)\n",
+                  (std::string(name + 3) + " / ideal").c_str(), r, cv);
+    }
 }
 
 }  // namespace
@@ -86,6 +133,9 @@ int main(int argc, char** argv) {
        {"--frames", {[](const char* v) { g_frames = std::max<std::int64_t>(1, std::atoll(v)); }}}});
   const int reps = g_quick ? 1 : 7;
   const graspflow::bench::BenchmarkList all = {{"BM_Kinect_Ideal", BM_Kinect_Ideal},
-                                               {"BM_Kinect_Realistic", BM_Kinect_Realistic}};
+                                               {"BM_Kinect_Realistic", BM_Kinect_Realistic},
+                                               {"BM_Moving_Ideal", BM_Moving_Ideal},
+                                               {"BM_Moving_RealisticWarp", BM_Moving_RealisticWarp},
+                                               {"BM_Moving_RealisticRender", BM_Moving_RealisticRender}};
   return graspflow::bench::run_manual_time(all, reps, g_current, args, print_table);
 }

@@ -101,6 +101,7 @@ void RgbdCamera::process(NodeContext& ctx) {
   const RenderRequest truth_req = request_for(*this, pose, width(), height(), fovy_deg());
   RenderRequest req = truth_req;
   req.segmentation = req.segmentation || colour_.on();  // the materials come from the geoms seen
+  if (colour_.on()) blur_plan(ctx, req);
   RenderOutput out;
   renderer_->render(data_.get(), req, out);
   const CameraModel cam = camera_model_from_fovy(width(), height(), fovy_deg());
@@ -112,12 +113,11 @@ void RgbdCamera::process(NodeContext& ctx) {
   auto rng = frame_rng(ctx);
   CameraModel shown = output_camera(cam);
   if (colour_.on()) {
+    out.bgr = exposure_blurred(req, out);
     // Depth: the Kinect model on the ideal (pinhole) render, then both images through the lens.
     const cv::Mat depth = simulate_kinect_depth(out.depth, material_map(geom_surface_, out.segment), cam, depth_model_, rng);
     out.depth = colour_.distort_nearest(depth, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
-    out.bgr = exposure_blurred(ctx, req, out.bgr);
     colour_.apply(out.bgr, double(capture_ns()) * 1e-9, rng);
-    shown = colour_.shown(shown, calibrated());
   } else {
     add_image_noise(out.bgr, p.get<double>("rgb_noise"), rng);
     const double sigma = p.get<double>("noise"), lo = p.get<double>("min_range"), hi = p.get<double>("max_range");
@@ -130,6 +130,7 @@ void RgbdCamera::process(NodeContext& ctx) {
       }
     }
   }
+  shown = colour_.shown(shown, calibrated());
   ctx.emit("image", Image{out.bgr, "bgr8", frame_id(), shown});
   ctx.emit("depth", DepthImage{out.depth, frame_id(), shown});
   ctx.emit("ground_truth", std::move(gt));
@@ -163,24 +164,28 @@ void MonoCamera::process(NodeContext& ctx) {
   if (!begin_frame(ctx)) return;
   const Params& p = ctx.params();
   const Eigen::Isometry3d pose = sensor_pose();
-  RenderRequest req = request_for(*this, pose, width(), height(), fovy_deg());
+  const RenderRequest truth_req = request_for(*this, pose, width(), height(), fovy_deg());
+  RenderRequest req = truth_req;
   req.depth = false;
+  // A blur warped from this render needs its depth and what each pixel shows.
+  if (colour_.on() && blur_plan(ctx, req) > 1 && blur_warps()) req.depth = req.segmentation = true;
   RenderOutput out;
   renderer_->render(data_.get(), req, out);
   const CameraModel cam = camera_model_from_fovy(width(), height(), fovy_deg());
   // Ground truth first: its visibility renders reuse the scene of the last render (the frame's).
-  GroundTruth gt = ground_truth(req, out, cam);
-  cv::Mat image = colour_.on() ? exposure_blurred(ctx, req, out.bgr) : out.bgr;
+  const RenderOutput truth_view{out.bgr, out.depth, masks() ? out.segment : cv::Mat()};
+  GroundTruth gt = ground_truth(truth_req, truth_view, cam);
+  cv::Mat image = colour_.on() ? exposure_blurred(req, out) : out.bgr;
   const std::string encoding = p.get<std::string>("encoding");
   if (encoding == "mono8") cv::cvtColor(image, image, cv::COLOR_BGR2GRAY);
   auto rng = frame_rng(ctx);
   CameraModel shown = output_camera(cam);
   if (colour_.on()) {
     colour_.apply(image, double(capture_ns()) * 1e-9, rng);
-    shown = colour_.shown(shown, calibrated());
   } else {
     add_image_noise(image, p.get<double>("noise"), rng);
   }
+  shown = colour_.shown(shown, calibrated());
   ctx.emit("image", Image{image, encoding, frame_id(), shown});
   ctx.emit("ground_truth", std::move(gt));
   ctx.emit("sensor_pose", pose);

@@ -55,7 +55,8 @@ void SensorNode::declare_common(Contract& c, int width, int height, double fps, 
   c.param<std::string>("calibration", "",
                        "camera calibration file (OpenCV FileStorage or ROS camera_info YAML, relative to the graph) "
                        "whose K and distortion the outputs' CameraModel carries instead of the simulator's exact "
-                       "camera; empty: exact")
+                       "camera (colour and mono cameras under realism ideal: its K, no distortion, since the pinhole "
+                       "render has no lens); empty: exact")
       .file();
 }
 
@@ -145,16 +146,24 @@ void SensorNode::declare_exposure(Contract& c, double exposure_s) {
                   "realistic: exposure, s; while the camera or anything in its view moves, the image is the mean "
                   "over this window (motion blur)")
       .range(0, 0.2);
-  c.param<std::int64_t>("blur_samples", 6, "realistic: most renders averaged for the motion blur of one frame").range(1, 32);
+  c.param<std::int64_t>("blur_samples", 6, "realistic: most samples averaged for the motion blur of one frame").range(1, 32);
+  c.param<std::string>("blur", "warp",
+                       "realistic: how the blur's samples are made: warp (the frame's own render moved pixel by pixel "
+                       "to each sample's time by its depth, the camera's motion and its body's: one render whatever "
+                       "the motion; exact for rigid motion except along outlines, where what a moving body uncovers "
+                       "is not rendered) or render (one render per sample: exact, up to blur_samples times the cost)")
+      .one_of({"warp", "render"});
 }
 
-cv::Mat SensorNode::exposure_blurred(NodeContext& ctx, const RenderRequest& at_t, const cv::Mat& sharp) {
+int SensorNode::blur_plan(NodeContext& ctx, const RenderRequest& at_t) {
   const Params& p = ctx.params();
   const double exposure = p.get<double>("exposure_time");
-  const std::int64_t t = capture_ns(), t0 = std::max<std::int64_t>(0, t - std::int64_t(exposure * 1e9));
-  if (t0 >= t) return sharp;
+  const std::int64_t t = capture_ns();
+  blur_t0_ = std::max<std::int64_t>(0, t - std::int64_t(exposure * 1e9));
+  blur_n_ = 1;
+  if (blur_t0_ >= t) return blur_n_;
   if (!blur_data_) blur_data_ = world_->make_data();
-  world_->state_at(t0, blur_data_.get());
+  world_->state_at(blur_t0_, blur_data_.get());
   const Eigen::Isometry3d optical_t0 = sensor_pose(blur_data_.get());
   const Eigen::Isometry3d delta = optical_t0.inverse() * at_t.world_T_optical;
   // The camera's own motion: rotation x focal length, plus translation over a near scene (0.3 m).
@@ -172,19 +181,79 @@ cv::Mat SensorNode::exposure_blurred(NodeContext& ctx, const RenderRequest& at_t
     if ((u0.cwiseAbs().array() > half.array()).any() && (u1.cwiseAbs().array() > half.array()).any()) continue;
     pixels = std::max(pixels, (u1 - u0).norm());
   }
-  const int n = int(std::min<double>(double(p.get<std::int64_t>("blur_samples")), std::ceil(pixels)));
-  if (n <= 1) return sharp;
+  blur_n_ = int(std::min<double>(double(p.get<std::int64_t>("blur_samples")), std::ceil(pixels)));
+  blur_warp_ = p.get<std::string>("blur") == "warp";
+  return std::max(1, blur_n_);
+}
+
+namespace {
+
+Eigen::Isometry3d body_pose(const mjData* d, int b) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
+  T.translation() = Eigen::Vector3d(d->xpos + 3 * b);
+  return T;
+}
+
+}  // namespace
+
+cv::Mat SensorNode::exposure_blurred(const RenderRequest& at_t, const RenderOutput& sharp) {
+  const int n = blur_n_;
+  if (n <= 1) return sharp.bgr;
+  const std::int64_t t = capture_ns(), t0 = blur_t0_;
+  const bool warp = blur_warp_ && !sharp.depth.empty() && !sharp.segment.empty();
   cv::Mat sum;
-  sharp.convertTo(sum, CV_32FC3);
+  sharp.bgr.convertTo(sum, CV_32FC3);
+  const mjModel* m = world_->model();
+  const int w = sharp.bgr.cols, h = sharp.bgr.rows;
+  const double f = 0.5 * at_t.height / std::tan(0.5 * at_t.fovy_deg * kDeg), cx = 0.5 * (w - 1), cy = 0.5 * (h - 1);
+  cv::Mat map_x, map_y, sample;
+  if (warp) map_x.create(h, w, CV_32F), map_y.create(h, w, CV_32F);
+  std::vector<Eigen::Isometry3d> t_now;  // each body's pose at t (warp)
+  if (warp)
+    for (int b = 0; b < m->nbody; ++b) t_now.push_back(body_pose(data_.get(), b));
   for (int k = 0; k + 1 < n; ++k) {
     const std::int64_t tk = t0 + (t - t0) * k / (n - 1);
     world_->state_at(tk, blur_data_.get());
-    RenderRequest req = at_t;
-    req.world_T_optical = sensor_pose(blur_data_.get());
-    req.depth = req.segmentation = false;
-    RenderOutput out;
-    renderer_->render(blur_data_.get(), req, out);
-    cv::accumulate(out.bgr, sum);
+    const Eigen::Isometry3d camera_k = sensor_pose(blur_data_.get());
+    if (!warp) {
+      RenderRequest req = at_t;
+      req.world_T_optical = camera_k;
+      req.depth = req.segmentation = false;
+      RenderOutput out;
+      renderer_->render(blur_data_.get(), req, out);
+      cv::accumulate(out.bgr, sum);
+      continue;
+    }
+    // A point seen at t on body b, in the optical frame at t, is at M_b x in the optical frame at
+    // tk. Each pixel of the sample image takes the colour its point's motion carries to it,
+    // approximated by the motion of the point it shows at t (a smooth flow: backward warping).
+    std::vector<Eigen::Matrix<float, 3, 4>> M(std::size_t(m->nbody));
+    const Eigen::Isometry3d camera_t_inv_k = camera_k.inverse();
+    for (int b = 0; b < m->nbody; ++b)
+      M[std::size_t(b)] = (camera_t_inv_k * body_pose(blur_data_.get(), b) * t_now[std::size_t(b)].inverse() * at_t.world_T_optical)
+                              .matrix()
+                              .topRows<3>()
+                              .cast<float>();
+    for (int y = 0; y < h; ++y) {
+      const float* d = sharp.depth.ptr<float>(y);
+      const int* g = sharp.segment.ptr<int>(y);
+      float* mx = map_x.ptr<float>(y);
+      float* my = map_y.ptr<float>(y);
+      for (int x = 0; x < w; ++x) {
+        // Nothing hit: a point far away, which only the camera's turn moves.
+        const float z = std::isfinite(d[x]) && d[x] > 0 ? d[x] : 1e4f;
+        const int body = g[x] >= 0 && g[x] < m->ngeom ? m->geom_bodyid[g[x]] : 0;
+        const Eigen::Vector3f X(float((x - cx) / f) * z, float((y - cy) / f) * z, z);
+        const Eigen::Vector3f Y = M[std::size_t(body)] * X.homogeneous();
+        float u = float(x), v = float(y);
+        if (Y.z() > 1e-4f) u = float(f) * Y.x() / Y.z() + float(cx), v = float(f) * Y.y() / Y.z() + float(cy);
+        mx[x] = 2.0f * float(x) - u;
+        my[x] = 2.0f * float(y) - v;
+      }
+    }
+    cv::remap(sharp.bgr, sample, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::accumulate(sample, sum);
   }
   cv::Mat blurred;
   sum.convertTo(blurred, CV_8UC3, 1.0 / n);
@@ -326,7 +395,10 @@ cv::Mat ColourRealism::distort_nearest(const cv::Mat& image, const cv::Scalar& o
 }
 
 CameraModel ColourRealism::shown(CameraModel c, bool calibrated) const {
-  if (on_ && !calibrated && c.distortion.empty() && !distortion_.empty()) c.distortion = distortion_;
+  // Ideal: the pinhole render has no lens, so a calibration's distortion (made of the realistic
+  // camera) is not claimed for it; its K stays, which the cell's other calibrations go with.
+  if (!on_) c.distortion.clear();
+  else if (!calibrated && c.distortion.empty() && !distortion_.empty()) c.distortion = distortion_;
   return c;
 }
 

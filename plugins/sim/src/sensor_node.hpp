@@ -43,13 +43,18 @@ class SensorNode : public Node {
   std::int64_t capture_ns() const { return capture_ns_; }
   std::int64_t period_ns() const { return period_ns_; }
 
-  // realistic colour: `exposure_time` (default `exposure_s`) and `blur_samples`.
+  // realistic colour: `exposure_time` (default `exposure_s`), `blur_samples` and `blur`.
   static void declare_exposure(Contract& c, double exposure_s);
-  // Motion blur: the mean of the renders over the exposure window [capture - exposure, capture]
-  // when anything moved by more than a pixel in the image during it (the camera, or a body in
-  // front of it: an object, a hand, the arm); one render per pixel of motion, at most
-  // `blur_samples`. `sharp` is the render of `at_t` (the capture); returned as is otherwise.
-  cv::Mat exposure_blurred(NodeContext& ctx, const RenderRequest& at_t, const cv::Mat& sharp);
+  // Motion blur, in two steps around the frame's render. blur_plan (before it): how many samples
+  // the exposure window [capture - exposure, capture] needs, one per pixel that anything moved in
+  // the image during it (the camera, or a body in front of it: an object, a hand, the arm), at
+  // most `blur_samples`; 1: nothing moved. With `blur: warp` and more than one sample, render the
+  // frame with depth and segmentation. exposure_blurred (after it): the mean of the samples, each
+  // the render of `at_t` warped to its time (blur: warp) or rendered at it (render); `sharp` as
+  // is when one sample is enough.
+  int blur_plan(NodeContext& ctx, const RenderRequest& at_t);
+  bool blur_warps() const { return blur_n_ > 1 && blur_warp_; }
+  cv::Mat exposure_blurred(const RenderRequest& at_t, const RenderOutput& sharp);
 
   // Warns, naming the object and the scene, of every object with a geom whose material the scene
   // does not declare (<numeric name="material:NAME" .../>); `instead` says what the sensor uses.
@@ -102,6 +107,9 @@ class SensorNode : public Node {
   bool masks_ = true, visibility_ = true;
   std::optional<CameraModel> calibrated_;
   DataPtr blur_data_;  // the states inside the exposure window (exposure_blurred)
+  std::int64_t blur_t0_ = 0;  // blur_plan: the window's start, its samples, warp or render
+  int blur_n_ = 1;
+  bool blur_warp_ = true;
 };
 
 // The colour half of `realism: realistic` (docs/simulator.md "Realistic sensing"), shared by the
@@ -118,7 +126,8 @@ class ColourRealism {
   void apply(cv::Mat& image, double t_s, std::mt19937_64& rng) const;
   // An image registered to the colour one (depth, labels) through the same lens, nearest neighbour.
   cv::Mat distort_nearest(const cv::Mat& image, const cv::Scalar& outside) const;
-  // The CameraModel the outputs carry: the distortion added unless a calibration file set one.
+  // The CameraModel the outputs carry: realistic, the distortion added unless a calibration file
+  // set one; ideal, no distortion (the render has no lens), a calibration's K kept.
   CameraModel shown(CameraModel c, bool calibrated) const;
 
  private:

@@ -310,6 +310,33 @@ TEST(SimMonoCameraRealistic, BlursAnObjectMovingInFrontOfAStillCameraAndNothingE
   EXPECT_EQ(cv::norm(sharp(floor), blurred(floor), cv::NORM_L1), 0.0) << "the still floor was blurred too";
 }
 
+// The blur's samples warped from the frame's own render by its depth and each body's motion (the
+// default) against the samples rendered one by one: on the flying camera and on the sliding puck,
+// the warp's difference from the renders is small against what the blur itself changes, and it
+// blurs as much.
+TEST(SimMonoCameraRealistic, WarpedBlurIsCloseToRenderedBlur) {
+  const std::string rig = "body: rig, fovy: 45, offset: [0, 0, 0, 180, 0, 0]";
+  struct Case {
+    std::string mount;
+    int frame;
+    cv::Rect region;
+  };
+  for (const Case& c : {Case{rig, 5, cv::Rect(0, 0, 640, 480)}, Case{"camera: still", 13, cv::Rect(40, 160, 190, 160)}}) {
+    const cv::Mat sharp = mono_frame(c.mount, 0.0, c.frame)(c.region);
+    const cv::Mat warped = mono_frame(c.mount + ", blur: warp", 0.02, c.frame)(c.region);
+    const cv::Mat rendered = mono_frame(c.mount + ", blur: render", 0.02, c.frame)(c.region);
+    const double blur = cv::norm(rendered, sharp, cv::NORM_L1) / double(sharp.total());
+    const double error = cv::norm(warped, rendered, cv::NORM_L1) / double(sharp.total());
+    const double s_warp = sharpness(warped) / sharpness(sharp), s_render = sharpness(rendered) / sharpness(sharp);
+    std::printf("%s: the blur changes a pixel by %.2f grey levels on average; warped against rendered: %.2f; "
+                "sharpness left %.2f warped, %.2f rendered\n",
+                c.mount.c_str(), blur, error, s_warp, s_render);
+    EXPECT_GT(blur, 1.0);
+    EXPECT_LT(error, 0.25 * blur);
+    EXPECT_NEAR(s_warp, s_render, 0.1);
+  }
+}
+
 // The lens is judged by what it does inside the image: the narrow lens of [UR10e-binpick] §3.2
 // (k2 -2.81, k3 45.1 at fovy 20 deg) moves the corners by under 2 px and is taken; the same
 // coefficients at fovy 90 deg fold the image, and a radial factor far from 1 is no lens: errors
