@@ -51,9 +51,14 @@ def mean(m, name):
     return v["mean"] if v and v.get("count", 0) > 0 else None
 
 
-def stale_frames(m):
-    """(lab frames whose cloud tof_to_camera refused as too old, lab frames) of one run."""
-    return (m.get("lab_stale_cloud") or {}).get("count", 0), (m.get("located") or {}).get("count", 0)
+def stale_frames(m, report):
+    """(lab frames without depth, lab frames) of one run: those whose cloud tof_to_camera refused
+    as too old (sync `latest`), and those its `nearest` sync dropped for want of a ToF frame close
+    enough in time (the lab camera's frames that tof_to_camera never saw)."""
+    with open(report) as f:
+        nodes = json.load(f).get("nodes", {})
+    lab, to_lab = (nodes.get("lab") or {}).get("count", 0), (nodes.get("to_lab") or {}).get("count", 0)
+    return (m.get("lab_stale_cloud") or {}).get("count", 0) + max(0, lab - to_lab), lab
 
 
 def fmt(v, digits=1):
@@ -96,7 +101,7 @@ def main():
             rows.append((seed, "taken" if ok else "not taken", s, mv, (m.get("arm_motion_s") or {}).get("count")))
             if rows[-1][4] is not None:
                 loops.append(rows[-1][4])
-            k, n = stale_frames(m)
+            k, n = stale_frames(m, os.path.join(a.out, "c%d_s%d.json" % (ci, seed)))
             stale, frames = stale + k, frames + n
             print("%s | seed %d: %s, still %s mm, moving %s mm" % (name, seed, rows[-1][1], fmt(s), fmt(mv)), file=sys.stderr)
         if ci == 0:

@@ -26,7 +26,13 @@ nodes:
   # (docs/simulator.md): integration time, saturation, multipath, and its own free-running clock
   # (a phase drawn from the seed, 30 ppm drift, stamped 10 ms after the capture), so its frames
   # meet the lab camera's at any skew; realism=ideal: stamped on the simulation's 1/30 s grid, as
-  # the lab camera is. The lab camera stays ideal: its lens and noise model would need the ToF
-  # calibration and the box's view model redone on realistic images (docs/setups/handover.md).
+  # the lab camera is.
   tof: {type: sim_tof_camera, params: {camera: tof, fps: 30, seed: "${seed}", live: true, realism: "${realism}"}}
-  lab: {type: sim_mono_camera, params: {camera: lab_camera, fps: 30, noise: 2.0, seed: "${seed}", live: true}}
+  # The Point Grey mono lab camera. realism=realistic (the default): the images come through a real
+  # 640x480 camera's lens (sim_mono_camera's default distortion, k1 -0.28: up to 50 px at the
+  # corners at this field of view), with noise by brightness, exposure drift and the moving hand's
+  # motion blur over a 10 ms exposure (docs/simulator.md); they carry the lab camera's calibration
+  # (tools/calibrate_sim_cells.sh), with which perception undistorts them. realism=ideal: the
+  # pinhole render with 2 grey levels of noise.
+  lab: {type: sim_mono_camera, params: {camera: lab_camera, fps: 30, noise: 2.0, seed: "${seed}", live: true,
+                                        realism: "${realism}", calibration: ../calibration/handover_lab_camera.yaml}}
