@@ -1,7 +1,11 @@
 // two_shot_depth's algorithm on the binpick_ur10e cell rendered by the sim plugin's world: the
 // wrist camera (its orientation at the shot pose) 50-60 cm above the bin's parts, the second shot
 // 6 cm along the robot's y ([UR10e-binpick] §4.1.1), boxes from the simulator's segmentation (the
-// detector left out: this measures the depth alone), true depths from the parts' poses.
+// detector left out: this measures the depth alone), true depths from the parts' poses. Twice: on
+// the pinhole renders, and realistic as the cell's camera delivers them (the lens of
+// [UR10e-binpick] §3.2, noise by brightness, exposure and white-balance drift: the sim plugin's
+// colour model, kinect_model.hpp), then undistorted with Lanczos and the K kept, as the cell's
+// `undistort` node does (here with the true lens; the cell uses its calibration).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,8 +17,11 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <random>
 
+#include "kinect_model.hpp"
 #include "orientation.hpp"
 #include "render.hpp"
 #include "two_shot.hpp"
@@ -87,7 +94,25 @@ Detections detections_of(const gs::World& world, const gs::RenderOutput& out, co
 }
 
 // The bin of world `seed` from the wrist camera `height` m above the parts, and 6 cm along y.
-RenderedPair render_pair(gs::World& world, gs::Renderer& renderer, const Eigen::Vector2d& xy, double height) {
+// The wrist camera's lens (graphs/binpick_ur10e/cell.yaml: [UR10e-binpick] §3.2's calibration).
+const std::vector<double> kLens{-0.015848, -2.8086, 0.00021425, 0.0038741, 45.146};
+
+// A render as the realistic wrist camera delivers it at time t_s, then undistorted as the cell does.
+void through_the_camera(cv::Mat& bgr, const CameraModel& cam, double t_s, std::uint64_t seed) {
+  cv::Mat map_x, map_y, distorted, undistorted;
+  gs::distortion_maps(cam, kLens, map_x, map_y);
+  cv::remap(bgr, distorted, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  std::mt19937_64 rng(seed);
+  gs::expose_colour(distorted, gs::exposure_gains(t_s, 0.03, 0.01, seed), gs::ColourNoiseParams{}, rng);
+  const cv::Matx33d K(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
+  cv::Mat ux, uy;
+  cv::initUndistortRectifyMap(K, kLens, cv::noArray(), K, distorted.size(), CV_32FC1, ux, uy);
+  cv::remap(distorted, undistorted, ux, uy, cv::INTER_LANCZOS4, cv::BORDER_CONSTANT);
+  bgr = undistorted;
+}
+
+RenderedPair render_pair(gs::World& world, gs::Renderer& renderer, const Eigen::Vector2d& xy, double height,
+                         bool realistic, std::uint64_t seed) {
   auto data = world.make_data();
   // The parts where the seeded world put them (no physics step: the truth is their pose either way).
   world.state_at(0, data.get());
@@ -114,6 +139,8 @@ RenderedPair render_pair(gs::World& world, gs::Renderer& renderer, const Eigen::
     req.segmentation = true;
     gs::RenderOutput out;
     renderer.render(data.get(), req, out);
+    // The two shots 2 s apart (the arm moves 6 cm between them), each with its own noise.
+    if (realistic) through_the_camera(out.bgr, cam, shot == &p.first ? 10.0 : 12.0, seed * 2 + (shot == &p.first ? 0 : 1));
     cv::cvtColor(out.bgr, shot->gray, cv::COLOR_BGR2GRAY);
     shot->camera = cam;
     shot->base_T_camera = base_T_world * pose;
@@ -155,6 +182,7 @@ struct Errors {
 };
 
 TEST(TwoShotSim, FeaturesMeasureTheBinPartsDepthWithin2_5mm) {
+ for (const bool realistic : {false, true}) {
   std::map<std::string, Errors> errors;
   double min_depth = 1, max_depth = 0;
   for (std::uint64_t seed : {1u, 2u}) {
@@ -167,7 +195,7 @@ TEST(TwoShotSim, FeaturesMeasureTheBinPartsDepthWithin2_5mm) {
     for (const Eigen::Vector2d& xy : {Eigen::Vector2d(0.55, -0.30), Eigen::Vector2d(0.66, -0.30), Eigen::Vector2d(0.55, -0.24),
                                      Eigen::Vector2d(0.66, -0.24)})
       for (double height : {0.50, 0.55, 0.60}) {
-        const RenderedPair p = render_pair(world, renderer, xy, height);
+        const RenderedPair p = render_pair(world, renderer, xy, height, realistic, seed * 100 + std::uint64_t(height * 100));
         for (const auto& [name, method] : {std::pair{"features", ori::DisparityMethod::Features},
                                            std::pair{"picking_point", ori::DisparityMethod::PickingPoint}}) {
           ori::TwoShotParams params;
@@ -187,20 +215,21 @@ TEST(TwoShotSim, FeaturesMeasureTheBinPartsDepthWithin2_5mm) {
         }
       }
   }
-  std::printf("two_shot_depth on the binpick cell: parts' centres at %.3f-%.3f m, 6 cm baseline along base y "
-              "(paper: ~5 mm)\n", min_depth, max_depth);
+  std::printf("two_shot_depth on the binpick cell, %s camera: parts' centres at %.3f-%.3f m, 6 cm baseline along base y "
+              "(paper: ~5 mm)\n", realistic ? "realistic (undistorted)" : "ideal", min_depth, max_depth);
   std::printf("| method | parts in both shots | with a depth | error vs visible surface, mean / max (mm) | "
               "vs part centre, mean / max (mm) |\n|---|---|---|---|---|\n");
   for (const auto& [name, e] : errors)
     std::printf("| %s | %d | %d | %.2f / %.2f | %.2f / %.2f |\n", name.c_str(), e.parts, e.found, e.mean_mm(), e.max_mm,
                 e.mean_centre_mm(), e.max_centre_mm);
   const Errors& f = errors["features"];
-  ASSERT_GT(f.parts, 20);
+  ASSERT_GT(f.parts, 20) << (realistic ? "realistic" : "ideal");
   EXPECT_GE(f.found, f.parts * 7 / 10) << "most parts get a depth";
   EXPECT_LE(f.mean_mm(), 2.5);
   EXPECT_GT(errors["picking_point"].found, 0);
   EXPECT_GE(min_depth, 0.49);
   EXPECT_LE(max_depth, 0.61);
+ }
 }
 
 }  // namespace
