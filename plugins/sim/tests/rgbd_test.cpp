@@ -240,6 +240,7 @@ TEST(SimRgbdCamera, BadParametersNameTheNodeAndParameter) {
 
 // A calibration file makes the cameras attach its K and distortion, not the simulator's exact
 // camera: fx 3 % off the truth, as a slightly wrong calibration would be. Both file formats.
+// Under realism: ideal the render has no lens, so its K comes without the distortion.
 TEST(SimCameras, CalibrationFileGivesTheOutputsItsCameraModel) {
   const auto dir = std::filesystem::path(::testing::TempDir()) / "graspflow_sim_calibration";
   std::filesystem::create_directories(dir);
@@ -256,12 +257,13 @@ TEST(SimCameras, CalibrationFileGivesTheOutputsItsCameraModel) {
                           << "  data: [" << fx << ", 0, " << cx << ", 0, " << fy << ", " << cy << ", 0, 0, 1]\n"
                           << "distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n"
                           << "  data: [-0.05, 0.01, 0, 0, 0]\n";
-  auto expect_file_model = [&](const gf::CameraModel& m, const std::string& what) {
+  auto expect_file_model = [&](const gf::CameraModel& m, const std::string& what, bool lens = false) {
     EXPECT_NEAR(m.fx, fx, 1e-6) << what;
     EXPECT_NEAR(m.fy, fy, 1e-6) << what;
     EXPECT_NEAR(m.cx, cx, 1e-6) << what;
     EXPECT_NEAR(m.cy, cy, 1e-6) << what;
-    EXPECT_EQ(m.distortion, (std::vector<double>{-0.05, 0.01, 0, 0, 0})) << what;
+    const std::vector<double> expected = lens ? std::vector<double>{-0.05, 0.01, 0, 0, 0} : std::vector<double>();
+    EXPECT_EQ(m.distortion, expected) << what;
   };
   auto rgbd = plugin_node("sim_rgbd_camera");
   rgbd.resources(sim_test::world(scene("ur5_kinect.xml")))
@@ -280,6 +282,16 @@ TEST(SimCameras, CalibrationFileGivesTheOutputsItsCameraModel) {
   const auto m = mono.run();
   ASSERT_TRUE(m.ok) << m.error;
   expect_file_model(*mono.outputs("image")[0].get<gf::Image>().camera, "mono (ROS file)");
+  // Realistic: the images come through a lens, and the file's distortion is the one they carry.
+  for (const char* type : {"sim_rgbd_camera", "sim_mono_camera"}) {
+    auto real = plugin_node(type);
+    real.resources(sim_test::world(scene("ur5_kinect.xml")))
+        .params("{camera: kinect, count: 1, width: 160, height: 120, masks: false, realism: realistic, calibration: '" +
+                opencv_file + "'}");
+    const auto rr = real.run();
+    ASSERT_TRUE(rr.ok) << rr.error;
+    expect_file_model(*real.outputs("image")[0].get<gf::Image>().camera, std::string(type) + ", realistic", true);
+  }
 
   // A file for another image size names the node, the file and both sizes; a malformed one its key.
   auto other = plugin_node("sim_rgbd_camera");
