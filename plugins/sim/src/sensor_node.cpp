@@ -149,9 +149,10 @@ void SensorNode::declare_exposure(Contract& c, double exposure_s) {
   c.param<std::int64_t>("blur_samples", 6, "realistic: most samples averaged for the motion blur of one frame").range(1, 32);
   c.param<std::string>("blur", "warp",
                        "realistic: how the blur's samples are made: warp (the frame's own render moved pixel by pixel "
-                       "to each sample's time by its depth, the camera's motion and its body's: one render whatever "
-                       "the motion; exact for rigid motion except along outlines, where what a moving body uncovers "
-                       "is not rendered) or render (one render per sample: exact, up to blur_samples times the cost)")
+                       "along each point's motion over the window, from its depth, the camera's motion and its body's: "
+                       "one render whatever the motion; exact for steady rigid motion except along outlines, where what "
+                       "a moving body uncovers is not rendered) or render (one render per sample: exact, up to "
+                       "blur_samples times the cost)")
       .one_of({"warp", "render"});
 }
 
@@ -212,48 +213,54 @@ cv::Mat SensorNode::exposure_blurred(const RenderRequest& at_t, const RenderOutp
   std::vector<Eigen::Isometry3d> t_now;  // each body's pose at t (warp)
   if (warp)
     for (int b = 0; b < m->nbody; ++b) t_now.push_back(body_pose(data_.get(), b));
-  for (int k = 0; k + 1 < n; ++k) {
-    const std::int64_t tk = t0 + (t - t0) * k / (n - 1);
-    world_->state_at(tk, blur_data_.get());
-    const Eigen::Isometry3d camera_k = sensor_pose(blur_data_.get());
-    if (!warp) {
+  if (!warp) {
+    for (int k = 0; k + 1 < n; ++k) {
+      const std::int64_t tk = t0 + (t - t0) * k / (n - 1);
+      world_->state_at(tk, blur_data_.get());
       RenderRequest req = at_t;
-      req.world_T_optical = camera_k;
+      req.world_T_optical = sensor_pose(blur_data_.get());
       req.depth = req.segmentation = false;
       RenderOutput out;
       renderer_->render(blur_data_.get(), req, out);
       cv::accumulate(out.bgr, sum);
-      continue;
     }
+  } else {
     // A point seen at t on body b, in the optical frame at t, is at M_b x in the optical frame at
-    // tk. Each pixel of the sample image takes the colour its point's motion carries to it,
-    // approximated by the motion of the point it shows at t (a smooth flow: backward warping).
+    // the window's start t0: its image moved by D over the exposure. The samples lie along D (a
+    // motion straight and steady over a few ms), and each pixel of a sample takes the colour its
+    // point's motion carries to it, approximated by the motion of the point it shows at t (a
+    // smooth flow: backward warping).
+    world_->state_at(t0, blur_data_.get());
     std::vector<Eigen::Matrix<float, 3, 4>> M(std::size_t(m->nbody));
-    const Eigen::Isometry3d camera_t_inv_k = camera_k.inverse();
+    const Eigen::Isometry3d camera_0_inv = sensor_pose(blur_data_.get()).inverse();
     for (int b = 0; b < m->nbody; ++b)
-      M[std::size_t(b)] = (camera_t_inv_k * body_pose(blur_data_.get(), b) * t_now[std::size_t(b)].inverse() * at_t.world_T_optical)
+      M[std::size_t(b)] = (camera_0_inv * body_pose(blur_data_.get(), b) * t_now[std::size_t(b)].inverse() * at_t.world_T_optical)
                               .matrix()
                               .topRows<3>()
                               .cast<float>();
+    cv::Mat dx(h, w, CV_32F), dy(h, w, CV_32F), gx(h, w, CV_32F), gy(h, w, CV_32F);
     for (int y = 0; y < h; ++y) {
       const float* d = sharp.depth.ptr<float>(y);
       const int* g = sharp.segment.ptr<int>(y);
-      float* mx = map_x.ptr<float>(y);
-      float* my = map_y.ptr<float>(y);
+      float *ox = dx.ptr<float>(y), *oy = dy.ptr<float>(y), *px = gx.ptr<float>(y), *py = gy.ptr<float>(y);
       for (int x = 0; x < w; ++x) {
         // Nothing hit: a point far away, which only the camera's turn moves.
         const float z = std::isfinite(d[x]) && d[x] > 0 ? d[x] : 1e4f;
         const int body = g[x] >= 0 && g[x] < m->ngeom ? m->geom_bodyid[g[x]] : 0;
         const Eigen::Vector3f X(float((x - cx) / f) * z, float((y - cy) / f) * z, z);
         const Eigen::Vector3f Y = M[std::size_t(body)] * X.homogeneous();
-        float u = float(x), v = float(y);
-        if (Y.z() > 1e-4f) u = float(f) * Y.x() / Y.z() + float(cx), v = float(f) * Y.y() / Y.z() + float(cy);
-        mx[x] = 2.0f * float(x) - u;
-        my[x] = 2.0f * float(y) - v;
+        px[x] = float(x), py[x] = float(y);
+        ox[x] = oy[x] = 0.0f;
+        if (Y.z() > 1e-4f) ox[x] = float(f) * Y.x() / Y.z() + float(cx) - float(x), oy[x] = float(f) * Y.y() / Y.z() + float(cy) - float(y);
       }
     }
-    cv::remap(sharp.bgr, sample, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    cv::accumulate(sample, sum);
+    for (int k = 0; k + 1 < n; ++k) {
+      const double along = 1.0 - double(k) / double(n - 1);  // of the way back to t0
+      cv::scaleAdd(dx, -along, gx, map_x);
+      cv::scaleAdd(dy, -along, gy, map_y);
+      cv::remap(sharp.bgr, sample, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+      cv::accumulate(sample, sum);
+    }
   }
   cv::Mat blurred;
   sum.convertTo(blurred, CV_8UC3, 1.0 / n);

@@ -50,7 +50,8 @@ class SensorNode : public Node {
   // the image during it (the camera, or a body in front of it: an object, a hand, the arm), at
   // most `blur_samples`; 1: nothing moved. With `blur: warp` and more than one sample, render the
   // frame with depth and segmentation. exposure_blurred (after it): the mean of the samples, each
-  // the render of `at_t` warped to its time (blur: warp) or rendered at it (render); `sharp` as
+  // the render of `at_t` warped along each point's motion over the window to its time (blur:
+  // warp) or rendered at it (render); `sharp` as
   // is when one sample is enough.
   int blur_plan(NodeContext& ctx, const RenderRequest& at_t);
   bool blur_warps() const { return blur_n_ > 1 && blur_warp_; }
