@@ -26,7 +26,7 @@ if(GRASPFLOW_BUILD_TESTS)
   # (plugins/ are added in name order: sim comes after orientation, so test for its folder.)
   if(EXISTS ${PROJECT_SOURCE_DIR}/plugins/sim/CMakeLists.txt)
     graspflow_add_test(two_shot_sim_test SOURCES tests/two_shot_sim_test.cpp
-                       LIBS graspflow_orientation_algo graspflow_sim_world LABELS orientation sim)
+                       LIBS graspflow_orientation_algo graspflow_sim_world yaml-cpp LABELS orientation sim)
   endif()
 endif()
 

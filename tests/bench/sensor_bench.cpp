@@ -39,6 +39,25 @@ gf::PluginRegistry& registry() {
   return *reg;
 }
 
+// One timed run of `graph` at 1 thread: its seconds recorded for the table; false (the state
+// skipped with the error) when it fails.
+template <class Graph>
+bool time_run(benchmark::State& state, const Graph& graph) {
+  gf::RunOptions ro;
+  ro.threads = 1;
+  ro.on_log = [](const std::string&, gf::LogLevel, const std::string&) {};
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = gf::run_graph(graph, ro);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!r.ok) {
+    state.SkipWithError(r.error.c_str());
+    return false;
+  }
+  state.SetIterationTime(s);
+  g_seconds[g_current].push_back(s);
+  return true;
+}
+
 void run_camera(benchmark::State& state, const std::string& realism) {
   for (auto _ : state) {
     gf::LoadOptions lo;
@@ -47,43 +66,23 @@ void run_camera(benchmark::State& state, const std::string& realism) {
         gf::load_graph_text("graph: sensor_bench\ninclude: [cells/ur5_table.yaml]\n", "sensor_bench.yaml", registry(), lo,
                             std::string(GRASPFLOW_SOURCE_DIR) + "/graphs"),
         "the ur5_kinect camera graph");
-    gf::RunOptions ro;
-    ro.threads = 1;
-    ro.on_log = [](const std::string&, gf::LogLevel, const std::string&) {};
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto r = gf::run_graph(*graph, ro);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!r.ok) {
-      state.SkipWithError(r.error.c_str());
-      return;
-    }
-    state.SetIterationTime(s);
-    g_seconds[g_current].push_back(s);
+    if (!time_run(state, *graph)) return;
   }
 }
 
 // The moving rig's camera: 80 frames at 100 fps from t = 0 (it flies from 0.2 s to 0.8 s).
+std::int64_t moving_frames() { return g_quick ? 3 : 80; }
+
 void run_moving(benchmark::State& state, const std::string& realism, const std::string& blur) {
   const std::string yaml = "graph: sensor_bench_moving\nresources:\n  world: {type: sim_world, params: {scene: '" +
                            std::string(GRASPFLOW_SOURCE_DIR) +
                            "/plugins/sim/tests/scenes/moving_camera.xml'}}\nnodes:\n  camera: {type: sim_mono_camera, params: "
                            "{body: rig, fovy: 45, offset: [0, 0, 0, 180, 0, 0], fps: 100, count: " +
-                           std::to_string(g_quick ? 3 : 80) + ", seed: 3, realism: " + realism + ", blur: " + blur +
+                           std::to_string(moving_frames()) + ", seed: 3, realism: " + realism + ", blur: " + blur +
                            ", noise: 0, encoding: bgr8}}\n";
   for (auto _ : state) {
     const auto graph = graspflow::bench::checked(gf::load_graph_text(yaml, "sensor_bench_moving.yaml", registry()), "the moving camera graph");
-    gf::RunOptions ro;
-    ro.threads = 1;
-    ro.on_log = [](const std::string&, gf::LogLevel, const std::string&) {};
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto r = gf::run_graph(*graph, ro);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!r.ok) {
-      state.SkipWithError(r.error.c_str());
-      return;
-    }
-    state.SetIterationTime(s);
-    g_seconds[g_current].push_back(s);
+    if (!time_run(state, *graph)) return;
   }
 }
 
@@ -109,8 +108,9 @@ void print_table() {
     std::printf("%-24s %9.2fx %6.1f%%  (paired repetitions; the budget is 1.5x)\n", "realistic / ideal", r, cv);
   }
   if (g_seconds["BM_Moving_Ideal"].empty()) return;
-  const double m = g_quick ? 3 : 80;
-  std::printf("\nmoving 640x480 mono camera, %.0f frames per run (60 of 80 blurred), 1 thread\n", m);
+  const double m = double(moving_frames());
+  std::printf("\nmoving 640x480 mono camera, %.0f frames per run (%s), 1 thread\n", m,
+              g_quick ? "--quick: the rig still at rest, nothing blurred" : "60 of 80 blurred");
   std::printf("%-28s %10s %7s\n", "run (same process)", "ms/frame", "cv");
   for (const char* name : {"BM_Moving_Ideal", "BM_Moving_RealisticWarp", "BM_Moving_RealisticRender"})
     if (!g_seconds[name].empty())

@@ -18,6 +18,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "capture_lens.hpp"
 #include "shell_run.hpp"
 
 #include "graspflow/runtime.hpp"
@@ -109,19 +110,12 @@ TEST(HandEyeCaptureSim, AutomaticCaptureThenOfflineVerbsThenAGraphsFrames) {
   // 0.45 m in front of the true camera (the board's distance), over the whole image, are put
   // through the calibrated chain and land within a pixel of where the true camera images them
   // (the corners, where no board was seen, further off).
-  graspflow::PluginRegistry registry;
-  std::vector<std::string> errors;
-  registry.load_directories({GRASPFLOW_PLUGIN_DIR}, errors);
   {
     cv::Mat D;
     fs["distortion_coefficients"] >> D;
     const cv::Matx33d K_true(f, 0, 319.5, 0, f, 239.5, 0, 0, 1);
     // The true lens: the capture graph's camera, as it rendered the pictures.
-    const graspflow::LoadedGraph capture = graspflow::load_graph_file(kGraph, registry);
-    ASSERT_TRUE(capture.ok());
-    std::vector<double> D_true;
-    for (const auto& n : capture.model->nodes)
-      if (n.name == "camera") D_true = n.params.get<std::vector<double>>("distortion");
+    const std::vector<double> D_true = graspflow::test_support::capture_lens(kGraph, "camera");
     ASSERT_EQ(D_true.size(), 5u);
     ASSERT_NE(D_true[1], 0.0) << "the capture's camera renders through a lens";
     // camera_cal_T_camera_true = (tool0_T_cal)^-1 * tool0_T_true, the true mount turning nothing.
@@ -157,6 +151,9 @@ TEST(HandEyeCaptureSim, AutomaticCaptureThenOfflineVerbsThenAGraphsFrames) {
   }
 
   // 3. A graph's frames read the result file.
+  graspflow::PluginRegistry registry;
+  std::vector<std::string> errors;
+  registry.load_directories({GRASPFLOW_PLUGIN_DIR}, errors);
   const std::string yaml = "graph: uses_hand_eye\nresources:\n  world: {type: sim_world, params: {scene: '" + std::string(GRASPFLOW_SOURCE_DIR) +
                            "/plugins/sim/scenes/binpick_ur10e.xml'}}\nnodes:\n  camera: {type: sim_mono_camera, params: {camera: "
                            "eye_in_hand}}\nframes:\n  - {parent: tool0, child: camera_optical, file: '" +

@@ -20,14 +20,14 @@
 #include <string>
 #include <unistd.h>
 
+#include "capture_lens.hpp"
 #include "shell_run.hpp"
-
-#include "graspflow/runtime.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
+using graspflow::test_support::capture_lens;
 using graspflow::test_support::ShellRun;
 using graspflow::test_support::shell;
 
@@ -51,14 +51,7 @@ TEST(RigCaptureSim, TheLabCamerasLensThenTheTofToLabExtrinsicsAreWithinTheBar) {
     f["distortion_coefficients"] >> D;
     ASSERT_EQ(D.total(), 5u);
     // The true lens: the capture graph's camera as it rendered (sim_mono_camera's default).
-    graspflow::PluginRegistry registry;
-    std::vector<std::string> errors;
-    registry.load_directories({GRASPFLOW_PLUGIN_DIR}, errors);
-    const graspflow::LoadedGraph g = graspflow::load_graph_file(lab_graph, registry);
-    ASSERT_TRUE(g.ok());
-    std::vector<double> D_true;
-    for (const auto& n : g.model->nodes)
-      if (n.name == "lab") D_true = n.params.get<std::vector<double>>("distortion");
+    const std::vector<double> D_true = capture_lens(lab_graph, "lab");
     ASSERT_EQ(D_true.size(), 5u);
     ASSERT_LT(D_true[0], -0.1) << "the capture's camera renders through a lens";
     const double f_true = 240 / std::tan(20 * M_PI / 180);  // the scene's lab_camera: fovy 40

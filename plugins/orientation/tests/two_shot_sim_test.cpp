@@ -20,6 +20,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <yaml-cpp/yaml.h>
 
 #include "kinect_model.hpp"
 #include "orientation.hpp"
@@ -93,24 +94,31 @@ Detections detections_of(const gs::World& world, const gs::RenderOutput& out, co
   return d;
 }
 
-// The bin of world `seed` from the wrist camera `height` m above the parts, and 6 cm along y.
-// The wrist camera's lens (graphs/binpick_ur10e/cell.yaml: [UR10e-binpick] §3.2's calibration).
-const std::vector<double> kLens{-0.015848, -2.8086, 0.00021425, 0.0038741, 45.146};
+// The wrist camera's lens, as the cell's graph sets it ([UR10e-binpick] §3.2's calibration).
+const std::vector<double>& wrist_lens() {
+  static const std::vector<double> lens =
+      YAML::LoadFile(std::string(GRASPFLOW_SOURCE_DIR) + "/graphs/binpick_ur10e/cell.yaml")["nodes"]["wrist"]["params"]["distortion"]
+          .as<std::vector<double>>();
+  return lens;
+}
 
 // A render as the realistic wrist camera delivers it at time t_s, then undistorted as the cell does.
 void through_the_camera(cv::Mat& bgr, const CameraModel& cam, double t_s, std::uint64_t seed) {
+  const std::vector<double>& lens = wrist_lens();
   cv::Mat map_x, map_y, distorted, undistorted;
-  gs::distortion_maps(cam, kLens, map_x, map_y);
+  gs::distortion_maps(cam, lens, map_x, map_y);
   cv::remap(bgr, distorted, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   std::mt19937_64 rng(seed);
   gs::expose_colour(distorted, gs::exposure_gains(t_s, 0.03, 0.01, seed), gs::ColourNoiseParams{}, rng);
   const cv::Matx33d K(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
   cv::Mat ux, uy;
-  cv::initUndistortRectifyMap(K, kLens, cv::noArray(), K, distorted.size(), CV_32FC1, ux, uy);
+  cv::initUndistortRectifyMap(K, lens, cv::noArray(), K, distorted.size(), CV_32FC1, ux, uy);
   cv::remap(distorted, undistorted, ux, uy, cv::INTER_LANCZOS4, cv::BORDER_CONSTANT);
   bgr = undistorted;
 }
 
+// The bin of world `seed` from the wrist camera `height` m above the parts, and 6 cm along y;
+// `realistic`: each shot through the camera, with the noise of `seed`.
 RenderedPair render_pair(gs::World& world, gs::Renderer& renderer, const Eigen::Vector2d& xy, double height,
                          bool realistic, std::uint64_t seed) {
   auto data = world.make_data();
@@ -181,8 +189,9 @@ struct Errors {
   double mean_centre_mm() const { return found ? sum_centre_mm / found : NAN; }
 };
 
-TEST(TwoShotSim, FeaturesMeasureTheBinPartsDepthWithin2_5mm) {
- for (const bool realistic : {false, true}) {
+// The bins through the pinhole renders or the realistic camera; prints the table, asserts the goal.
+void measure_two_shot(bool realistic) {
+  SCOPED_TRACE(realistic ? "the realistic camera" : "the ideal camera");
   std::map<std::string, Errors> errors;
   double min_depth = 1, max_depth = 0;
   for (std::uint64_t seed : {1u, 2u}) {
@@ -223,13 +232,17 @@ TEST(TwoShotSim, FeaturesMeasureTheBinPartsDepthWithin2_5mm) {
     std::printf("| %s | %d | %d | %.2f / %.2f | %.2f / %.2f |\n", name.c_str(), e.parts, e.found, e.mean_mm(), e.max_mm,
                 e.mean_centre_mm(), e.max_centre_mm);
   const Errors& f = errors["features"];
-  ASSERT_GT(f.parts, 20) << (realistic ? "realistic" : "ideal");
+  ASSERT_GT(f.parts, 20);
   EXPECT_GE(f.found, f.parts * 7 / 10) << "most parts get a depth";
   EXPECT_LE(f.mean_mm(), 2.5);
   EXPECT_GT(errors["picking_point"].found, 0);
   EXPECT_GE(min_depth, 0.49);
   EXPECT_LE(max_depth, 0.61);
- }
+}
+
+TEST(TwoShotSim, FeaturesMeasureTheBinPartsDepthWithin2_5mm) {
+  measure_two_shot(false);
+  measure_two_shot(true);
 }
 
 }  // namespace

@@ -205,14 +205,6 @@ cv::Mat SensorNode::exposure_blurred(const RenderRequest& at_t, const RenderOutp
   const bool warp = blur_warp_ && !sharp.depth.empty() && !sharp.segment.empty();
   cv::Mat sum;
   sharp.bgr.convertTo(sum, CV_32FC3);
-  const mjModel* m = world_->model();
-  const int w = sharp.bgr.cols, h = sharp.bgr.rows;
-  const double f = 0.5 * at_t.height / std::tan(0.5 * at_t.fovy_deg * kDeg), cx = 0.5 * (w - 1), cy = 0.5 * (h - 1);
-  cv::Mat map_x, map_y, sample;
-  if (warp) map_x.create(h, w, CV_32F), map_y.create(h, w, CV_32F);
-  std::vector<Eigen::Isometry3d> t_now;  // each body's pose at t (warp)
-  if (warp)
-    for (int b = 0; b < m->nbody; ++b) t_now.push_back(body_pose(data_.get(), b));
   if (!warp) {
     for (int k = 0; k + 1 < n; ++k) {
       const std::int64_t tk = t0 + (t - t0) * k / (n - 1);
@@ -230,14 +222,18 @@ cv::Mat SensorNode::exposure_blurred(const RenderRequest& at_t, const RenderOutp
     // motion straight and steady over a few ms), and each pixel of a sample takes the colour its
     // point's motion carries to it, approximated by the motion of the point it shows at t (a
     // smooth flow: backward warping).
+    const mjModel* m = world_->model();
+    const int w = sharp.bgr.cols, h = sharp.bgr.rows;
+    const double f = 0.5 * at_t.height / std::tan(0.5 * at_t.fovy_deg * kDeg), cx = 0.5 * (w - 1), cy = 0.5 * (h - 1);
     world_->state_at(t0, blur_data_.get());
     std::vector<Eigen::Matrix<float, 3, 4>> M(std::size_t(m->nbody));
     const Eigen::Isometry3d camera_0_inv = sensor_pose(blur_data_.get()).inverse();
     for (int b = 0; b < m->nbody; ++b)
-      M[std::size_t(b)] = (camera_0_inv * body_pose(blur_data_.get(), b) * t_now[std::size_t(b)].inverse() * at_t.world_T_optical)
-                              .matrix()
-                              .topRows<3>()
-                              .cast<float>();
+      M[std::size_t(b)] =
+          (camera_0_inv * body_pose(blur_data_.get(), b) * body_pose(data_.get(), b).inverse() * at_t.world_T_optical)
+              .matrix()
+              .topRows<3>()
+              .cast<float>();
     cv::Mat dx(h, w, CV_32F), dy(h, w, CV_32F), gx(h, w, CV_32F), gy(h, w, CV_32F);
     for (int y = 0; y < h; ++y) {
       const float* d = sharp.depth.ptr<float>(y);
@@ -254,6 +250,7 @@ cv::Mat SensorNode::exposure_blurred(const RenderRequest& at_t, const RenderOutp
         if (Y.z() > 1e-4f) ox[x] = float(f) * Y.x() / Y.z() + float(cx) - float(x), oy[x] = float(f) * Y.y() / Y.z() + float(cy) - float(y);
       }
     }
+    cv::Mat map_x, map_y, sample;
     for (int k = 0; k + 1 < n; ++k) {
       const double along = 1.0 - double(k) / double(n - 1);  // of the way back to t0
       cv::scaleAdd(dx, -along, gx, map_x);

@@ -51,8 +51,7 @@ class SensorNode : public Node {
   // most `blur_samples`; 1: nothing moved. With `blur: warp` and more than one sample, render the
   // frame with depth and segmentation. exposure_blurred (after it): the mean of the samples, each
   // the render of `at_t` warped along each point's motion over the window to its time (blur:
-  // warp) or rendered at it (render); `sharp` as
-  // is when one sample is enough.
+  // warp) or rendered at it (render); `sharp` as it is when one sample is enough.
   int blur_plan(NodeContext& ctx, const RenderRequest& at_t);
   bool blur_warps() const { return blur_n_ > 1 && blur_warp_; }
   cv::Mat exposure_blurred(const RenderRequest& at_t, const RenderOutput& sharp);
