@@ -105,7 +105,8 @@ void IdealArm::send_trajectory(const JointTrajectory& traj) {
 void IdealArm::send_guarded_trajectory(const JointTrajectory& traj, const ContactStop&) {
   ++guarded_;
   trajectories_.push_back(traj);
-  blocked_ = blocks_left_ > 0;
+  blocked_ = blocks_left_ > 0 && skip_ == 0;
+  if (skip_ > 0 && blocks_left_ > 0) --skip_;
   if (!blocked_) {
     q_ = traj.q.back();
     return;

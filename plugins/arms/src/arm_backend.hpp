@@ -223,12 +223,14 @@ class IdealArm : public ArmBackend {
   const std::vector<JointTrajectory>& trajectories() const { return trajectories_; }
   int stops() const { return stops_; }
 
-  // Contact for tests: the next `count` motions sent with a ContactStop stop after this fraction
-  // of their samples (0 < fraction < 1), as if they met something there.
+  // Contact for tests: the next `count` motions sent with a ContactStop, after `skip` that run
+  // through, stop after this fraction of their samples (0 < fraction < 1), as if they met
+  // something there.
   bool can_stop_at_contact() const override { return true; }
-  void block_guarded_motions(double fraction, int count = 1) {
+  void block_guarded_motions(double fraction, int count = 1, int skip = 0) {
     block_fraction_ = fraction;
     blocks_left_ = count;
+    skip_ = skip;
   }
   int guarded_motions() const { return guarded_; }
 
@@ -241,7 +243,7 @@ class IdealArm : public ArmBackend {
  private:
   JointVector q_;
   double block_fraction_ = 0.5;
-  int blocks_left_ = 0, guarded_ = 0;
+  int blocks_left_ = 0, guarded_ = 0, skip_ = 0;
   bool blocked_ = false;
   std::vector<JointTrajectory> trajectories_;
   int stops_ = 0;

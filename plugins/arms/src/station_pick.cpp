@@ -497,6 +497,9 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
   StepPlanner grab(arm, arm.joint_state().q, cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
   std::optional<StepPlanner> carry, release, onward, lost, miss, put_back;
   Eigen::Isometry3d over_pose = Eigen::Isometry3d::Identity();  // where a blocked descent backs off to
+  // Where the part is let go and the pose above it, for a lowering that stops at contact.
+  Eigen::Isometry3d put_pose = Eigen::Isometry3d::Identity(), over_put_pose = Eigen::Isometry3d::Identity();
+  GripperCommand release_cmd;
   try {
     // The grasp: the tool z along the approach, closing (tool y) across the part's axis (the
     // target's x), the x on the down_side() half: the placing tilt turns the tool's +x end down.
@@ -571,7 +574,12 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
     JointVector over_put = to_station ? station_over_q_ : to_lane ? lane_over_q_.at(lane) : slot_over_q_.at(slot);
     unwrap_near(arm.model(), carry->state(), over_put);  // the same pose, the wrist turned the shorter way
     carry->move_to(to_station ? "to_station" : to_lane ? "to_tray" : "to_slot", over_put);
-    const std::vector<JointVector> lower = line(*carry, "lower", put);
+    // Guarded as the descents are: a part already there, or a station or pattern not where the
+    // configuration puts it, stops the arm instead of pressing the part into it.
+    const std::vector<JointVector> lower = line(*carry, "lower", put, ContactStop{cfg_.contact_force, cfg_.contact_time});
+    put_pose = put;
+    over_put_pose = arm.model().fk(over_put);
+    release_cmd = open_cmd;
     release.emplace(arm, carry->state(), cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
     release->grip("release", open_cmd, gl);
     release->move_along("rise", reversed(lower));
@@ -588,6 +596,7 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
     return out;
   }
 
+  std::string lowered;  // how a lowering stopped at contact ended, for the message
   StepRunner run(cell, out, cfg_.motion_timeout, cfg_.gripper_timeout);
   phase_ = Phase::Interrupted;  // until the sequence ends where it was planned to (a stop or an exception leaves it so)
   auto sequence = [&](const StepPlanner& p, std::size_t first, std::size_t last) {
@@ -603,7 +612,7 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
     if (status == PickResult::Status::Done) ++picks_;
     out.status = status;
     phase_ = phase;
-    out.message = message + (turn ? " (turned 180 degrees: the head lay on the side the placing tilt turns up)" : "");
+    out.message = message + (turn ? " (turned 180 degrees: the head lay on the side the placing tilt turns up)" : "") + lowered;
     return out;
   };
   const std::size_t lift = grab.steps().size() - 1;
@@ -651,6 +660,35 @@ PickResult StationPick::pick_and_carry(PickCell& cell, const PickTarget& target,
                   "missed: the gripper closed on nothing; back at the bin shot pose");
   }
   if (!all(*carry)) return stopped();
+  if (!run.blocked().empty()) {
+    // The part met something on the way down: let go there, and up from where the arm stopped
+    // (the planned rise starts at the place), then on as planned.
+    const double high = (arm.model().fk(arm.joint_state().q).translation() - put_pose.translation()).norm();
+    try {
+      release.emplace(arm, arm.joint_state().q, cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
+      release->grip("release", release_cmd, gl);
+      const CartesianPath up = plan_cartesian(ik, release->state(), over_put_pose, cfg_.path);
+      if (!up.complete()) throw GuardError("the way back up to " + xyz(over_put_pose.translation()) + " is not reachable: " + up.error);
+      release->move_along("rise", up.q);
+      onward.emplace(arm, release->state(), cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
+      onward->move_to(to_station ? "to_station_shot" : "to_bin_shot", to_station ? station_shot_q_ : bin_shot_q_);
+      lost.emplace(arm, release->state(), cfg_.speed_scale, cfg_.acceleration_scale, cfg_.period);
+      lost->move_to("to_bin_shot", bin_shot_q_);
+    } catch (const GuardError& e) {
+      phase_ = Phase::Interrupted;
+      out.status = PickResult::Status::Stopped;
+      out.holding = hand.status().holding();
+      out.message = std::string("the lowering stopped at contact and the way up could not be planned (") + e.what() +
+                    "): the arm stays where it stopped" + (out.holding ? ", holding the part" : "") + "; nothing more was sent";
+      return stopped();
+    }
+    run.clear_blocked();
+    std::ostringstream m;
+    m.precision(3);
+    m << "; the lowering stopped at contact " << high * 1000 << " mm above the place (" << cfg_.contact_force << " N for "
+      << cfg_.contact_time << " s): let go there";
+    lowered = m.str();
+  }
   out.holding = hand.status().holding();  // held until the release
   if (!all(*release)) return stopped();
   if (to_station && !out.holding) {

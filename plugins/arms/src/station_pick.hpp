@@ -29,6 +29,9 @@
 // pick. On the station (one part on a flat
 // plate: something is wrong there) the next frame tries again; a second stop there ends the cycle
 // (Stopped: the station needs a look, the graph a restart).
+// The lowering onto the station, a slot or a lane is guarded as well: where the held part meets
+// something above the place (a part left there, a plate higher than configured) the arm stops, the
+// gripper lets go there, and the rise is planned from where it stopped; the message says how high.
 //
 // Each call plans its whole sequence (every motion through the guard, from the state the previous
 // one leaves; the branches for a missed or lost part too) before the first motion: a target it

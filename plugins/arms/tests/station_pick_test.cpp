@@ -426,7 +426,7 @@ TEST(StationPick, ADescentStoppedAtContactBacksOffAndTheSpotWaits) {
   const PickResult later = s.on_target(c.cell, screw(kInBin, 30, c.now()));
   ASSERT_EQ(later.status, PickResult::Status::Done) << later.message;
   EXPECT_TRUE(later.holding);
-  EXPECT_EQ(c.arm.guarded_motions(), 4);
+  EXPECT_EQ(c.arm.guarded_motions(), 4 + 3);  // the four descents, and the lowerings of the three parts placed
   // Without picks the spot is refused for blocked_time s of the arm's clock at most (when every
   // part left is refused, no pick comes).
   c.arm.block_guarded_motions(0.5);
@@ -451,6 +451,47 @@ TEST(StationPick, ADescentStoppedAtContactBacksOffAndTheSpotWaits) {
     EXPECT_NE(std::string(e.what()).find("'contact_force' is set, but the ideal arm cannot stop"), std::string::npos)
         << e.what();
   }
+}
+
+// The lowering is guarded too: a part stopped above the station (something already lying there)
+// is let go where the arm stopped, and the rise starts there, straight up to the pose over the
+// station; on the slot the same, and the message says how high it was let go.
+TEST(StationPick, ALoweringStoppedAtContactLetsGoThereAndRisesFromThere) {
+  BinpickCell c;
+  StationPickConfig cfg = test_config();
+  cfg.contact_force = 30;
+  StationPick s{cfg};
+  s.prepare(c.cell);
+  c.arm.block_guarded_motions(0.5, 1, /*skip: the descent onto the part*/ 1);
+  const PickResult r = s.on_target(c.cell, screw(kInBin, 30, c.now()));
+  ASSERT_EQ(r.status, PickResult::Status::Running) << r.message;
+  EXPECT_EQ(r.steps, (Steps{"to_pick", "open", "descend", "close", "lift", "to_station", "lower (stopped at contact)",
+                            "release", "rise", "to_station_shot"}));
+  EXPECT_NE(r.message.find("the lowering stopped at contact"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("let go there"), std::string::npos) << r.message;
+  EXPECT_EQ(s.phase(), StationPick::Phase::Station);
+  EXPECT_LT((c.arm.joint_state().q - s.station_shot_joints()).norm(), 1e-12);
+  const JointTrajectory& lower = trajectory_of(c, r, 0, "lower (stopped at contact)");
+  const JointTrajectory& rise = trajectory_of(c, r, 0, "rise");
+  const Eigen::Vector3d top = c.model.fk(lower.q.front()).translation(), bottom = c.model.fk(lower.q.back()).translation();
+  const Eigen::Vector3d from = c.model.fk(rise.q.front()).translation();
+  EXPECT_GT(from.z(), bottom.z() + 0.02) << "the rise starts where the lowering stopped, above the place";
+  EXPECT_LT(from.z(), top.z() - 0.02);
+  expect_near(c.model.fk(rise.q.back()).translation(), top, 1e-4, "up to the pose over the station");
+  expect_straight(c.model, rise);
+  // The release came before the rise, at the height the arm stopped.
+  const auto& cmds = c.hand.commands();
+  ASSERT_FALSE(cmds.empty());
+  EXPECT_GT(cmds.back().width, kScrewWidth);
+
+  // On to the slot: its lowering stopped too; placed there, with how high in the message.
+  c.arm.block_guarded_motions(0.5, 1, 1);
+  const PickResult slot = s.on_target(c.cell, screw(kOnStation, 0, c.now()));
+  ASSERT_EQ(slot.status, PickResult::Status::Done) << slot.message;
+  EXPECT_NE(slot.message.find("placed in slot 0"), std::string::npos) << slot.message;
+  EXPECT_NE(slot.message.find("mm above the place"), std::string::npos) << slot.message;
+  EXPECT_EQ(slot.steps.back(), "to_bin_shot");
+  EXPECT_LT((c.arm.joint_state().q - s.bin_shot_joints()).norm(), 1e-12);
 }
 
 // On the station (one part on a flat plate) a stopped descent is tried again by the next frame;

@@ -216,9 +216,23 @@ void SimArm::arm_contacts(const mjModel* m, const mjData* d, F&& visit) const {
 }
 
 double SimArm::contact_force(const mjModel* m, const mjData* d) const {
-  double sum = 0;
-  arm_contacts(m, d, [&](const mjContact&, double f) { sum += f; });
-  return sum;
+  // The net force of the contacts on the arm, as a wrist force sensor reads it (UR's TCP force
+  // is one): a held part's grip, the jaws pressing on it from both sides, cancels out and leaves
+  // its weight; what the part or a jaw meets outside does not. Per contact the force on geom2 is
+  // the contact-frame force (normal first: repulsive, along the normal from geom1 to geom2) turned
+  // into the world; geom1 gets its opposite.
+  Eigen::Vector3d net = Eigen::Vector3d::Zero();
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const bool a1 = m->body_rootid[m->geom_bodyid[c.geom1]] == arm_root_, a2 = m->body_rootid[m->geom_bodyid[c.geom2]] == arm_root_;
+    if (a1 == a2) continue;
+    mjtNum f[6];
+    mj_contactForce(m, d, i, f);
+    Eigen::Vector3d on2 = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) on2 += f[k] * Eigen::Vector3d(c.frame[3 * k], c.frame[3 * k + 1], c.frame[3 * k + 2]);
+    net += a2 ? on2 : Eigen::Vector3d(-on2);
+  }
+  return net.norm();
 }
 
 double SimArm::contact_force() {

@@ -80,9 +80,10 @@ class SimArm : public arms::ArmBackend {
   World& world() { return *world_; }
   const SimArmConfig& config() const { return cfg_; }
 
-  // Contact stops: the sum of the normal forces of every contact between the arm's tree (links,
-  // gripper, fingers) and anything else, checked every physics step of the wait; above the
-  // ContactStop's force for its duration the arm holds where it is (Blocked).
+  // Contact stops: the net force of every contact between the arm's tree (links, gripper,
+  // fingers) and anything else, as a wrist force sensor reads it (a held part's grip cancels
+  // out), checked every physics step of the wait; above the ContactStop's force for its duration
+  // the arm holds where it is (Blocked).
   bool can_stop_at_contact() const override { return true; }
   // That sum now, N.
   double contact_force();

@@ -57,10 +57,11 @@ struct Binpick {
   PickResult step(const std::string& id) {
     const double t0 = c.world->time();
     const PickResult r = strategy.on_target(cell, truth(id, 0.008));
-    // The descent's contact: how hard and how long a jaw pressed on something (the figures behind the
-    // graph's contact_force and contact_time).
+    // The last guarded motion's contact (the lowering, or the descent where that stopped): how hard
+    // and how long the arm pressed on something (the figures behind the graph's contact_force and
+    // contact_time).
     const arms::ContactWatch& w = c.arm->last_contact();
-    std::printf("[%7.2f s] %s: %s (descent: peak %.1f N, %.3f s above %.0f N)\n", c.world->time(), id.c_str(),
+    std::printf("[%7.2f s] %s: %s (last guarded motion: peak %.1f N, %.3f s above %.0f N)\n", c.world->time(), id.c_str(),
                 r.message.c_str(), w.peak, w.longest, w.stop.force);
     if (const char* dir = std::getenv("BINPICK_FRAMES")) pictures(dir, id, t0);
     return r;
@@ -206,6 +207,56 @@ TEST(SimBinpick, AGuardedDescentStopsOnTheBinFloorAndTheArmTakesCommandsAgain) {
                                 arm.guard().limits().max_acceleration * 0.25, 0.008));
     EXPECT_EQ(arm.wait_motion(10), MotionEnd::Reached);
   }
+}
+
+// A held screw lowered onto the bin floor (the guarded lowering of station_pick): the contact
+// measure is the net force on the arm, as a wrist sensor reads it, so the jaws' grip on the screw
+// (each jaw pressing 40 N) does not count while it is carried, and the screw meeting the floor
+// does: the arm stops there, above the aimed pose.
+TEST(SimBinpick, AHeldPartLoweredOntoTheFloorStopsAtContact) {
+  Binpick b;
+  b.c.world->advance(0.5);
+  ArmBackend& arm = *b.c.arm;
+  auto fit = [&](const std::vector<JointVector>& path) {
+    return arm.guard().fit(path, arm.joint_state().q, arm.guard().limits().max_velocity * 0.25,
+                           arm.guard().limits().max_acceleration * 0.25, 0.008);
+  };
+  auto line = [&](const Eigen::Isometry3d& goal) {
+    const CartesianPath p = plan_cartesian(arm.ik(), arm.joint_state().q, goal, {});
+    EXPECT_TRUE(p.complete()) << p.error;
+    return fit(p.q);
+  };
+  // screw_1 lies alone: taken from above, across its axis.
+  const Eigen::Isometry3d w = b.c.object_pose("screw_1");
+  Eigen::Vector3d x = w.linear().col(0);
+  x.z() = 0;
+  const Eigen::Isometry3d grasp = b.c.in_base(tool_pose(w.translation(), -Eigen::Vector3d::UnitZ(), x.normalized()));
+  Eigen::Isometry3d over = grasp;
+  over.translation().z() += 0.12;
+  b.c.grip(0.03, 40);
+  arm.execute(line(over));
+  ASSERT_EQ(arm.wait_motion(10), MotionEnd::Reached);
+  arm.execute(line(grasp));
+  ASSERT_EQ(arm.wait_motion(10), MotionEnd::Reached);
+  b.c.grip(0.0, 40);
+  ASSERT_TRUE(b.c.hand->status().holding()) << "the jaws closed on nothing";
+  arm.execute(line(over));
+  ASSERT_EQ(arm.wait_motion(10), MotionEnd::Reached);
+  b.c.world->advance(0.3);
+  const double carried = b.c.arm->contact_force();
+  std::printf("  carrying the screw: %.2f N on the arm\n", carried);
+  EXPECT_LT(carried, 2.0);  // its weight (~0.05 N) and the jaws' settling, not their 40 N grip
+  // Lowered to 15 mm under the floor where it was taken (the screw's axis was ~6 mm above it).
+  Eigen::Isometry3d below = grasp;
+  below.translation().z() -= 0.021;
+  arm.execute(line(below), ContactStop{30, 0.02});
+  ASSERT_EQ(arm.wait_motion(10), MotionEnd::Blocked);
+  EXPECT_FALSE(arm.faulted()) << arm.fault();
+  const Eigen::Vector3d tcp = b.c.in_base(Eigen::Isometry3d(Eigen::Translation3d(b.c.tcp_now()))).translation();
+  std::printf("  stopped with the TCP %.1f mm above the aimed pose, peak %.1f N\n", (tcp.z() - below.translation().z()) * 1000,
+              b.c.arm->last_contact().peak);
+  EXPECT_GT(tcp.z(), below.translation().z() + 0.005);
+  EXPECT_TRUE(b.c.hand->status().holding());
 }
 
 }  // namespace
