@@ -1,10 +1,10 @@
 // check_onnx: can OpenCV's DNN (the C++ detector's runtime) import and run an exported model?
 //
-//   check_onnx MODEL.onnx [IMAGE [REF.f32]]
+//   check_onnx [--input WxH] MODEL.onnx [IMAGE [REF.f32]]      (default 384x288, the shipped model's)
 //
-// Loads MODEL with cv::dnn::readNetFromONNX, runs it on a blank 320x320 blob and prints the output
+// Loads MODEL with cv::dnn::readNetFromONNX, runs it on a blank W x H blob and prints the output
 // shape (YOLOv5 layout: 1 x N x (5 + C)). With IMAGE it also letterboxes it exactly as
-// tools/yolo/letterbox.cpp / train.py document (r = min(320/w, 320/h), INTER_AREA, grey 114,
+// tools/yolo/letterbox.cpp / train.py document (r = min(W/w, H/h), INTER_AREA, grey 114,
 // centred, blob in RGB as YOLOv5: swapRB), runs it and prints the best rows (score = obj * class); with REF.f32 (the raw float
 // output train.py --ref writes for the same image) the largest absolute difference to PyTorch.
 //
@@ -18,15 +18,17 @@
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
 #include <vector>
 
-static cv::Mat letterbox(const cv::Mat& img, int size) {
-  const double r = std::min(double(size) / img.cols, double(size) / img.rows);
+static cv::Mat letterbox(const cv::Mat& img, cv::Size size) {
+  const double r = std::min(double(size.width) / img.cols, double(size.height) / img.rows);
   const int nw = int(std::lround(img.cols * r)), nh = int(std::lround(img.rows * r));
   cv::Mat scaled, canvas;
   cv::resize(img, scaled, cv::Size(nw, nh), 0, 0, r < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
-  const int left = (size - nw) / 2, top = (size - nh) / 2;
-  cv::copyMakeBorder(scaled, canvas, top, size - nh - top, left, size - nw - left, cv::BORDER_CONSTANT, cv::Scalar(114, 114, 114));
+  const int left = (size.width - nw) / 2, top = (size.height - nh) / 2;
+  cv::copyMakeBorder(scaled, canvas, top, size.height - nh - top, left, size.width - nw - left, cv::BORDER_CONSTANT,
+                     cv::Scalar(114, 114, 114));
   return canvas;
 }
 
@@ -37,8 +39,17 @@ static std::string shape(const cv::Mat& m) {
 }
 
 int main(int argc, char** argv) {
+  cv::Size input(384, 288);
+  if (argc > 2 && std::string(argv[1]) == "--input") {
+    int w = 0, h = 0;
+    const int got = std::sscanf(argv[2], "%dx%d", &w, &h);
+    if (got == 1) h = w;
+    if (got < 1 || w <= 0 || h <= 0) return std::fprintf(stderr, "--input '%s' is not WxH or S\n", argv[2]), 2;
+    input = {w, h};
+    argv += 2, argc -= 2;
+  }
   if (argc < 2) {
-    std::fprintf(stderr, "usage: check_onnx MODEL.onnx [IMAGE [REF.f32]]\n");
+    std::fprintf(stderr, "usage: check_onnx [--input WxH] MODEL.onnx [IMAGE [REF.f32]]\n");
     return 2;
   }
   cv::dnn::Net net;
@@ -49,14 +60,21 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("OpenCV %s read %s\n", CV_VERSION, argv[1]);
-  const int blank[] = {1, 3, 320, 320};
+  const int blank[] = {1, 3, input.height, input.width};
   net.setInput(cv::Mat(4, blank, CV_32F, cv::Scalar(0)));
-  cv::Mat out = net.forward();
-  std::printf("output shape (blank 320x320 blob): %s\n", shape(out).c_str());
+  cv::Mat out;
+  try {
+    out = net.forward();
+  } catch (const cv::Exception& e) {
+    std::fprintf(stderr, "the model does not run on a %dx%d input (was it trained at another --input?): %s\n", input.width,
+                 input.height, e.what());
+    return 1;
+  }
+  std::printf("output shape (blank %dx%d blob): %s\n", input.width, input.height, shape(out).c_str());
   if (argc < 3) return 0;
   const cv::Mat img = cv::imread(argv[2], cv::IMREAD_COLOR);
   if (img.empty()) return std::fprintf(stderr, "cannot read %s\n", argv[2]), 1;
-  net.setInput(cv::dnn::blobFromImage(letterbox(img, 320), 1 / 255.0, cv::Size(), cv::Scalar(), /*swapRB=*/true, false));
+  net.setInput(cv::dnn::blobFromImage(letterbox(img, input), 1 / 255.0, cv::Size(), cv::Scalar(), /*swapRB=*/true, false));
   out = net.forward().clone();
   const int n = out.size[1], k = out.size[2];
   const float* p = out.ptr<float>();

@@ -1,12 +1,12 @@
 // letterbox: the training cache of tools/yolo/train.py, made with the very OpenCV calls the C++
 // detector runs at inference, so that training and inference see bit-identical input pixels.
 //
-//   letterbox SIZE OUT.u8 IMAGE...
+//   letterbox WxH OUT.u8 IMAGE...        (or S for S x S)
 //
-// Each image (cv::imread, BGR) is scaled by r = min(SIZE / w, SIZE / h) to (round(w r), round(h r))
-// with cv::INTER_AREA (INTER_LINEAR when r > 1) and centred on a SIZE x SIZE canvas of grey 114,
-// left = (SIZE - nw) / 2, top = (SIZE - nh) / 2 (integer division: the odd pixel goes right/bottom).
-// OUT.u8 gets the canvases back to back (N x SIZE x SIZE x 3 bytes, BGR, row-major: training runs
+// Each image (cv::imread, BGR) is scaled by r = min(W / w, H / h) to (round(w r), round(h r))
+// with cv::INTER_AREA (INTER_LINEAR when r > 1) and centred on a W x H canvas of grey 114,
+// left = (W - nw) / 2, top = (H - nh) / 2 (integer division: the odd pixel goes right/bottom).
+// OUT.u8 gets the canvases back to back (N x H x W x 3 bytes, BGR, row-major: training runs
 // on BGR; the exported ONNX file takes RGB, train.py swaps its first conv's inputs); stdout one
 // line per image: "path r left top" so the labels can be mapped the same way.
 //
@@ -20,10 +20,16 @@
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: letterbox SIZE OUT.u8 IMAGE...\n");
+    std::fprintf(stderr, "usage: letterbox WxH OUT.u8 IMAGE...\n");
     return 2;
   }
-  const int size = std::atoi(argv[1]);
+  int W = 0, H = 0;
+  const int got = std::sscanf(argv[1], "%dx%d", &W, &H);
+  if (got == 1) H = W;
+  if (got < 1 || W <= 0 || H <= 0) {
+    std::fprintf(stderr, "letterbox: size '%s' is not WxH or S\n", argv[1]);
+    return 2;
+  }
   std::ofstream out(argv[2], std::ios::binary);
   for (int i = 3; i < argc; ++i) {
     const cv::Mat img = cv::imread(argv[i], cv::IMREAD_COLOR);
@@ -31,13 +37,13 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "cannot read %s\n", argv[i]);
       return 1;
     }
-    const double r = std::min(double(size) / img.cols, double(size) / img.rows);
+    const double r = std::min(double(W) / img.cols, double(H) / img.rows);
     const int nw = int(std::lround(img.cols * r)), nh = int(std::lround(img.rows * r));
     cv::Mat scaled;
     cv::resize(img, scaled, cv::Size(nw, nh), 0, 0, r < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
-    const int left = (size - nw) / 2, top = (size - nh) / 2;
+    const int left = (W - nw) / 2, top = (H - nh) / 2;
     cv::Mat canvas;
-    cv::copyMakeBorder(scaled, canvas, top, size - nh - top, left, size - nw - left, cv::BORDER_CONSTANT,
+    cv::copyMakeBorder(scaled, canvas, top, H - nh - top, left, W - nw - left, cv::BORDER_CONSTANT,
                        cv::Scalar(114, 114, 114));
     out.write(reinterpret_cast<const char*>(canvas.data), std::streamsize(canvas.total() * canvas.elemSize()));
     std::printf("%s %.9g %d %d\n", argv[i], r, left, top);

@@ -6,15 +6,18 @@
 #   TRAIN_N=1200 STATION_N=100 TEST_N=150 TEST_STATION_N=20 JOBS=2 REALISM=ideal tools/yolo/make_dataset.sh OUT_DIR
 #   REALISM=realistic tools/yolo/make_dataset.sh OUT_DIR   (the wrist camera as the cell has it by default)
 #   TRAIN_N=0 STATION_N=0 REALISM=realistic tools/yolo/make_dataset.sh OUT_DIR   (only the held-out sets)
+#   SKIP_RENDER=1 INPUT=320 tools/yolo/make_dataset.sh OUT_DIR   (only letterbox the rendered set again, at 320 x 320)
 #
 # OUT_DIR/train/sK      shard K of the bin frames, seeds 1 .. TRAIN_N (frame i of the set: seed 1 + i)
 # OUT_DIR/train/st_P    STATION_N station frames with part P alone on the station, seeds 2000001 .. (screw),
 #                       3000001 .. (lighter), 4000001 .. (marker)
-# OUT_DIR/test          TEST_N held-out bin frames, seeds 1000001 .. (never overlapping the training seeds)
+# OUT_DIR/test          TEST_N held-out bin frames, seeds 1000001 .. (never overlapping the training seeds;
+#                       TEST_SEED=1100001: a second held-out set, for checking settings chosen on the first)
 # OUT_DIR/test_station  TEST_STATION_N held-out station frames per part, seeds 5000001 .., 6000001 .., 7000001 ..
 #                       (frame stems numbered on across the parts)
-# each with the tool's NNNNNN.png/.txt/.obb.txt/.json + classes.txt, and letterbox320.u8/.txt, the
-# 320x320 letterboxed pixels made by letterbox.cpp (the same calls the detector runs). Shards exist
+# each with the tool's NNNNNN.png/.txt/.obb.txt/.json + classes.txt, and letterbox384x288.u8/.txt, the
+# pixels at the network's input (INPUT, default 384x288: the shipped model's; INPUT=320 writes
+# letterbox320.*, the first models' 320 x 320) made by letterbox.cpp (the same calls the detector runs). Shards exist
 # only so that JOBS renderers run side by side; the set is the same for any JOBS as long as
 # TRAIN_N / JOBS splits the same seeds (seed ranges are printed).
 set -euo pipefail
@@ -24,6 +27,10 @@ STATION_N=${STATION_N:-100}
 TEST_N=${TEST_N:-150}
 TEST_STATION_N=${TEST_STATION_N:-20}
 JOBS=${JOBS:-2}
+INPUT=${INPUT:-384x288}
+[[ $INPUT =~ ^[0-9]+(x[0-9]+)?$ ]] || { echo "INPUT must be WxH or S, not '$INPUT'" >&2; exit 2; }
+CACHE=letterbox$INPUT   # train.py's name for it: letterbox320 (S x S), letterbox384x288
+if [[ $INPUT =~ ^([0-9]+)x([0-9]+)$ && ${BASH_REMATCH[1]} == "${BASH_REMATCH[2]}" ]]; then CACHE=letterbox${BASH_REMATCH[1]}; fi
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(cd "$HERE/../.." && pwd)
 SIM=${SIM:-$ROOT/build/bin/graspflow_sim_dataset}
@@ -100,7 +107,7 @@ for k in 0 1 2; do
   queue+=("station '$OUT/train/st_${PARTS[k]}' $(( (k + 2) * 1000000 + 1 )) $STATION_N ${PARTS[k]}")
   queue+=("station '$OUT/test_station/p$k' $(( (k + 5) * 1000000 + 1 )) $TEST_STATION_N ${PARTS[k]}")
 done
-queue+=("render '$OUT/test' 1000001 $TEST_N \"\${BIN[@]}\"")
+queue+=("render '$OUT/test' ${TEST_SEED:-1000001} $TEST_N \"\${BIN[@]}\"")
 run_queue
 # One flat held-out station folder (graspflow yolo-detect and eval-detections read one folder).
 i=0
@@ -120,7 +127,7 @@ t1=$(date +%s.%N)
 g++ -O2 -std=c++17 "$HERE/letterbox.cpp" -o "$OUT/bin/letterbox" $(pkg-config --cflags --libs opencv4)
 for d in "$OUT"/train/* "$OUT/test" "$OUT/test_station"; do
   [[ -d $d ]] || continue
-  "$OUT/bin/letterbox" 320 "$d/letterbox320.u8" "$d"/[0-9]*.png > "$d/letterbox320.txt"
+  "$OUT/bin/letterbox" "$INPUT" "$d/$CACHE.u8" "$d"/[0-9]*.png > "$d/$CACHE.txt"
 done
 t2=$(date +%s.%N)
 awk -v a="$t0" -v b="$t1" -v c="$t2" 'BEGIN { printf "timing: rendering %.1f s, letterbox %.1f s\n", b - a, c - b }'

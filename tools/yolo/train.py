@@ -11,15 +11,16 @@ Runs under Debian's /usr/bin/python3 with python3-torch (1.13, CPU) and numpy; n
   /usr/bin/python3 tools/yolo/train.py --smoke --export /tmp/smoke.onnx          (CI, < 2 min)
   /usr/bin/python3 tools/yolo/train.py --eval --data DIR --checkpoint C.pt --detections OUT
 
-Input of the ONNX file (the C++ side must do exactly this; letterbox.cpp is the reference):
-  the image scaled by r = min(320 / w, 320 / h) to
-  (round(w r), round(h r)) with cv::INTER_AREA (INTER_LINEAR if r > 1), centred on a 320 x 320
-  canvas of grey (114, 114, 114) at left = (320 - nw) / 2, top = (320 - nh) / 2 (integer division),
+Input of the ONNX file, W x H (--input; the C++ side must do exactly this; letterbox.cpp is the reference):
+  the image scaled by r = min(W / w, H / h) to
+  (round(w r), round(h r)) with cv::INTER_AREA (INTER_LINEAR if r > 1), centred on a W x H
+  canvas of grey (114, 114, 114) at left = (W - nw) / 2, top = (H - nh) / 2 (integer division),
   then blobFromImage(canvas, 1 / 255.0, {}, {}, swapRB = true): NCHW float in [0, 1], RGB as
   YOLOv5 (training itself runs on BGR canvases; the export swaps the stem's input channels).
-Output (YOLOv5's layout): one tensor [1, N, 5 + C], N = G * G * A rows, G = 320 / stride (80 for
-  the shipped stride 4; anchor-major: row = a * G^2 + gy * G + gx), each (cx, cy, w, h, objectness, class_1 .. class_C); cx cy w h in pixels
-  of the 320 x 320 canvas, objectness and class scores already sigmoid'ed; score = obj * class.
+Output (YOLOv5's layout): one tensor [1, N, 5 + C], N = GW * GH * A rows, GW = W / stride, GH = H /
+  stride (96 x 72 for the shipped 384 x 288 at stride 4; anchor-major: row = a * GW * GH + gy * GW +
+  gx), each (cx, cy, w, h, objectness, class_1 .. class_C); cx cy w h in pixels
+  of the W x H canvas, objectness and class scores already sigmoid'ed; score = obj * class.
 """
 import argparse
 import json
@@ -35,7 +36,26 @@ import torch
 import torch.nn as nn
 import torch.nn.functional as F
 
-IMG = 320      # network input side, pixels
+# Network input, pixels (--input): 384 x 288 is the 640x480 camera scaled by 0.6 with no padding;
+# 320 x 320 (the first models) letterboxed it to 320 x 240 between grey bands. Set by main().
+IMG_W, IMG_H = 384, 288
+DEFAULT_INPUT = "384x288"
+
+
+def parse_input(text):
+    """'WxH' or 'S' (S x S) -> (W, H); both multiples of 32 (the backbone's stride)."""
+    try:
+        w, h = (int(v) for v in text.lower().split("x")) if "x" in text.lower() else (int(text),) * 2
+    except ValueError:
+        sys.exit(f"--input '{text}': give WxH or S, e.g. 384x288")
+    if w <= 0 or h <= 0 or w % 32 or h % 32:
+        sys.exit(f"--input '{text}': width and height must be positive multiples of 32")
+    return w, h
+
+
+def cache_name(w, h):
+    """letterbox.cpp's cache of a set at W x H: letterbox320.* for 320 x 320 (the first sets), else letterbox384x288.*"""
+    return f"letterbox{w}" if w == h else f"letterbox{w}x{h}"
 STRIDES = (8, 4)   # the one output scale (--stride): 8 (40x40 cells) or 4 (80x80, finer boxes)
 
 
@@ -45,18 +65,19 @@ STRIDES = (8, 4)   # the one output scale (--stride): 8 (40x40 cells) or 4 (80x8
 def read_set(folder):
     """Frames of one rendered folder (or of its shards sK/): letterboxed pixels + boxes in canvas px.
 
-    Returns a list of dicts {stem, dir, img (320x320x3 uint8 BGR), chw (the same, 3x320x320), boxes (n x 5: cls cx cy w h in
-    canvas pixels), r, left, top, width, height}. The pixels come from letterbox320.u8, written by
+    Returns a list of dicts {stem, dir, img (HxWx3 uint8 BGR), chw (the same, 3xHxW), boxes (n x 5: cls cx cy w h in
+    canvas pixels), r, left, top, width, height}. The pixels come from letterboxWxH.u8, written by
     letterbox.cpp with OpenCV (the same calls as the C++ detector), so no image codec is needed here.
     """
-    dirs = [folder] if os.path.exists(os.path.join(folder, "letterbox320.txt")) else sorted(
-        os.path.join(folder, d) for d in os.listdir(folder) if os.path.exists(os.path.join(folder, d, "letterbox320.txt")))
+    name = cache_name(IMG_W, IMG_H)
+    dirs = [folder] if os.path.exists(os.path.join(folder, name + ".txt")) else sorted(
+        os.path.join(folder, d) for d in os.listdir(folder) if os.path.exists(os.path.join(folder, d, name + ".txt")))
     if not dirs:
-        sys.exit(f"{folder}: no letterbox320.txt (run tools/yolo/make_dataset.sh)")
+        sys.exit(f"{folder}: no {name}.txt (run tools/yolo/make_dataset.sh with INPUT={IMG_W}x{IMG_H})")
     frames = []
     for d in dirs:
-        index = [line.split() for line in open(os.path.join(d, "letterbox320.txt")) if line.strip()]
-        pixels = np.fromfile(os.path.join(d, "letterbox320.u8"), dtype=np.uint8).reshape(len(index), IMG, IMG, 3)
+        index = [line.split() for line in open(os.path.join(d, name + ".txt")) if line.strip()]
+        pixels = np.fromfile(os.path.join(d, name + ".u8"), dtype=np.uint8).reshape(len(index), IMG_H, IMG_W, 3)
         for k, (path, r, left, top) in enumerate(index):
             stem = os.path.splitext(os.path.basename(path))[0]
             cam = json.load(open(os.path.join(d, stem + ".json")))["camera"]
@@ -83,26 +104,28 @@ def synthetic_set(n, rng):
     """A few frames of coloured bars on grey for --smoke without a rendered set (CI has no sim data)."""
     frames = []
     for i in range(n):
-        img = np.full((IMG, IMG, 3), 114, np.uint8)
-        img[40:280] = (150, 90, 40)
+        img = np.full((IMG_H, IMG_W, 3), 114, np.uint8)
+        top = (IMG_H - IMG_W * 3 // 4) // 2       # a 4:3 picture between grey bands, as letterbox.cpp makes it
+        img[top:IMG_H - top] = (150, 90, 40)
         boxes = []
         for _ in range(3):
             c = rng.randrange(3)
             bw, bh = rng.choice([(50, 8), (8, 50), (60, 20), (100, 15)])
-            x0, y0 = rng.randrange(10, IMG - 110), rng.randrange(50, 170)
+            x0, y0 = rng.randrange(10, IMG_W - 110), rng.randrange(top + 10, IMG_H - top - 70)
             img[y0:y0 + bh, x0:x0 + bw] = [(160, 160, 160), (30, 30, 220), (230, 230, 230)][c]
             boxes.append([c, x0 + bw / 2, y0 + bh / 2, bw, bh])
-        frames.append(dict(stem=f"{i:06d}", dir=None, img=img, chw=np.ascontiguousarray(img.transpose(2, 0, 1)), boxes=np.array(boxes, np.float32), r=0.5, left=0, top=40,
+        frames.append(dict(stem=f"{i:06d}", dir=None, img=img, chw=np.ascontiguousarray(img.transpose(2, 0, 1)), boxes=np.array(boxes, np.float32), r=IMG_W / 640, left=0, top=top,
                            width=640, height=480))
     return frames
 
 
 def augment_batch(frames, idx, gen):
-    """A batch with augmentation; returns images (B, 3, 320, 320) float and targets (n, 6: b c cx cy w h).
+    """A batch with augmentation; returns images (B, 3, H, W) float and targets (n, 6: b c cx cy w h).
 
-    Only flips: with the camera's fixed pose the letterbox bands are always at the top and bottom
-    (640x480 -> rows 0-39 and 280-319), and flips keep them there, so the net never sees a layout
-    that inference cannot produce (a 90 deg rotation would put the bands left and right). The parts'
+    Only flips: with the camera's fixed pose any letterbox bands are always at the top and bottom
+    (640x480 at 320 x 320 -> rows 0-39 and 280-319; none at 384 x 288), and flips keep them there, so
+    the net never sees a layout that inference cannot produce (a 90 deg rotation would put them
+    left and right, and turn a 4:3 input 3:4). The parts'
     yaw is already uniform in the renders (--yaw-jitter 180). Photometric: brightness/contrast and a
     per-channel gain (the real cell's light and white balance, [UR10e-binpick] §3.5 rule 2) on the
     picture only, the bands stay at exactly 114 as at inference.
@@ -114,8 +137,8 @@ def augment_batch(frames, idx, gen):
     flip_y = torch.rand(bsz, generator=gen) < 0.5
     gain = (0.75 + 0.5 * torch.rand(bsz, 1, 1, 1, generator=gen)) * (0.9 + 0.2 * torch.rand(bsz, 3, 1, 1, generator=gen))
     bias = 40 * (torch.rand(bsz, 1, 1, 1, generator=gen) - 0.5)
-    out = torch.empty((bsz, 3, IMG, IMG), dtype=torch.float32)
-    inside = torch.zeros((bsz, 1, IMG, IMG), dtype=torch.bool)
+    out = torch.empty((bsz, 3, IMG_H, IMG_W), dtype=torch.float32)
+    inside = torch.zeros((bsz, 1, IMG_H, IMG_W), dtype=torch.bool)
     targets = []
     for b, i in enumerate(idx):
         f = frames[i]
@@ -126,12 +149,12 @@ def augment_batch(frames, idx, gen):
         dims = []
         if flip_x[b]:                                           # left-right
             dims.append(2)
-            bx[:, 1] = IMG - bx[:, 1]
-            x0 = IMG - x0 - nw
+            bx[:, 1] = IMG_W - bx[:, 1]
+            x0 = IMG_W - x0 - nw
         if flip_y[b]:                                           # up-down
             dims.append(1)
-            bx[:, 2] = IMG - bx[:, 2]
-            y0 = IMG - y0 - nh
+            bx[:, 2] = IMG_H - bx[:, 2]
+            y0 = IMG_H - y0 - nh
         out[b] = img.flip(dims) if dims else img
         inside[b, :, y0:y0 + nh, x0:x0 + nw] = True
         if len(bx):
@@ -173,7 +196,7 @@ class Detector(nn.Module):
     def __init__(self, nc, anchors, stride=8):
         super().__init__()
         assert stride in STRIDES, stride
-        self.nc, self.na, self.stride, self.grid = nc, len(anchors), stride, IMG // stride
+        self.nc, self.na, self.stride, self.grid = nc, len(anchors), stride, (IMG_W // stride, IMG_H // stride)
         self.register_buffer("anchors", torch.tensor(anchors, dtype=torch.float32))  # (A, 2) canvas px
         self.s8 = nn.Sequential(ConvBN(3, 32, 4, 4), ConvBN(32, 48, 3, 2), Res(48))               # 80 -> 40
         self.s16 = nn.Sequential(ConvBN(48, 96, 3, 2), Res(96))                                   # 20x20
@@ -188,12 +211,12 @@ class Detector(nn.Module):
         # YOLOv5's bias init (Redmon's "prior"): objectness ~ 8 objects per 320^2 image, classes 1/nc,
         # so the first iterations are not spent unlearning a 0.5 objectness everywhere.
         b = self.head.bias.view(self.na, 5 + nc).detach()
-        b[:, 4] = math.log(8 / (self.grid * self.grid * self.na))
+        b[:, 4] = math.log(8 / (self.grid[0] * self.grid[1] * self.na))
         b[:, 5:] = math.log(0.6 / (nc - 0.99))
         self.head.bias = nn.Parameter(b.view(-1).clone())
 
     def forward(self, x):
-        """Raw head output (B, A, G, G, 5 + C), pre-sigmoid (G = 320 / stride)."""
+        """Raw head output (B, A, GH, GW, 5 + C), pre-sigmoid (GW = W / stride, GH = H / stride)."""
         stem = self.s8[0](x)
         p8 = self.s8[1:](stem)
         p16 = self.s16(p8)
@@ -213,11 +236,11 @@ def decode_terms(anchors, nc, stride):
       cx = (2 s - 0.5 + gx) * stride,  cy likewise           (YOLOv5's centre, [-0.5, 1.5] of a cell)
       w  = (2 s)^2 * anchor_w,          h likewise            (at most 4 x the anchor)
       obj, classes = s."""
-    na, k, GRID, STRIDE = len(anchors), 5 + nc, IMG // stride, stride
-    gy, gx = torch.meshgrid(torch.arange(GRID, dtype=torch.float32), torch.arange(GRID, dtype=torch.float32), indexing="ij")
-    M = torch.zeros(na, GRID, GRID, k)
-    B = torch.zeros(na, GRID, GRID, k)
-    Q = torch.zeros(na, GRID, GRID, k)
+    na, k, GW, GH, STRIDE = len(anchors), 5 + nc, IMG_W // stride, IMG_H // stride, stride
+    gy, gx = torch.meshgrid(torch.arange(GH, dtype=torch.float32), torch.arange(GW, dtype=torch.float32), indexing="ij")
+    M = torch.zeros(na, GH, GW, k)
+    B = torch.zeros(na, GH, GW, k)
+    Q = torch.zeros(na, GH, GW, k)
     M[..., 0:2] = 2 * STRIDE
     B[..., 0] = (gx - 0.5) * STRIDE
     B[..., 1] = (gy - 0.5) * STRIDE
@@ -229,7 +252,7 @@ def decode_terms(anchors, nc, stride):
 
 
 class Exported(nn.Module):
-    """The deployed graph: image (1, 3, 320, 320) -> (1, N, 5 + C) decoded (see the module doc).
+    """The deployed graph: image (1, 3, H, W) -> (1, N, 5 + C) decoded (see the module doc).
 
     rgb=True (the ONNX file): the input is RGB, as YOLOv5's and graspflow yolo-detect's
     blobFromImage(..., swapRB = true) give it. Training runs on BGR (cv::imread's order, the cache);
@@ -300,7 +323,7 @@ class YoloLoss:
         n = 0
         if len(targets):
             t = targets.clone()
-            STRIDE, GRID = self.stride, IMG // self.stride
+            STRIDE, GW, GH = self.stride, IMG_W // self.stride, IMG_H // self.stride
             gxy, gwh = t[:, 2:4] / STRIDE, t[:, 4:6]
             ratio = gwh[:, None, :] / self.anchors[None]                      # (n, A, 2)
             ok = torch.max(ratio, 1 / ratio).max(2).values < self.anchor_t     # (n, A)
@@ -318,7 +341,7 @@ class YoloLoss:
                 b_all, a_all, gi_all, gj_all, tt_all = [], [], [], [], []
                 for off in cells:
                     c = (gxy_m + off).floor().long()
-                    keep = (c[:, 0] >= 0) & (c[:, 0] < GRID) & (c[:, 1] >= 0) & (c[:, 1] < GRID)
+                    keep = (c[:, 0] >= 0) & (c[:, 0] < GW) & (c[:, 1] >= 0) & (c[:, 1] < GH)
                     b_all.append(t_m[keep, 0].long()); a_all.append(ai[keep])
                     gi_all.append(c[keep, 0]); gj_all.append(c[keep, 1]); tt_all.append(t_m[keep])
                 b, a, gi, gj, tt = map(torch.cat, (b_all, a_all, gi_all, gj_all, tt_all))
@@ -493,7 +516,7 @@ def export_onnx(model, path, opset=12):
     exp = Exported(model, rgb=True).eval()
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     with torch.no_grad():
-        torch.onnx.export(exp, torch.zeros(1, 3, IMG, IMG), path, opset_version=opset, input_names=["images"],
+        torch.onnx.export(exp, torch.zeros(1, 3, IMG_H, IMG_W), path, opset_version=opset, input_names=["images"],
                           output_names=["output"], do_constant_folding=True)
     return os.path.getsize(path)
 
@@ -543,6 +566,9 @@ def main():
     ap.add_argument("--lr", type=float, default=2e-3)
     ap.add_argument("--stride", type=int, default=4, choices=STRIDES,
                     help="the output's stride (default 4: 80x80 cells, the shipped model; 8: 40x40, the first design)")
+    ap.add_argument("--input", default=DEFAULT_INPUT,
+                    help=f"network input WxH (default {DEFAULT_INPUT}, the shipped model; 320: the 320 x 320 letterbox of the first models); "
+                         "the set must be letterboxed at it (make_dataset.sh's INPUT)")
     ap.add_argument("--anchors", type=int, default=6, help="anchors per cell (k-means on the training boxes)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--threads", type=int, default=2)
@@ -555,6 +581,8 @@ def main():
     ap.add_argument("--eval", action="store_true", help="only evaluate --checkpoint on DATA/test")
     ap.add_argument("--checkpoint", help="checkpoint for --eval (default WORK/last.pt)")
     args = ap.parse_args()
+    global IMG_W, IMG_H
+    IMG_W, IMG_H = parse_input(args.input)
 
     torch.set_num_threads(args.threads)
     torch.manual_seed(args.seed)
@@ -573,6 +601,7 @@ def main():
 
     if args.eval:
         ck = torch.load(args.checkpoint or os.path.join(args.work, "last.pt"))
+        IMG_W, IMG_H = ck.get("input", (320, 320))   # the size it was trained at (checkpoints before --input: 320)
         model = Detector(len(ck["classes"]), ck["anchors"], ck.get("stride", 8))
         model.load_state_dict(ck["model"])
         test = read_set(os.path.join(args.data, "test"))
@@ -602,7 +631,7 @@ def main():
     anchors, fit = kmeans_anchors(train, args.anchors, args.seed)
     log("anchors (w x h, canvas px): " + ", ".join(f"{w:.0f}x{h:.0f}" for w, h in anchors.tolist()) + f"  (mean best IoU {fit:.3f})")
     model = Detector(len(classes), anchors.tolist(), args.stride)
-    log(f"model: {sum(p.numel() for p in model.parameters()) / 1e6:.3f} M parameters, output {model.grid}x{model.grid}x{model.na} rows")
+    log(f"model: {sum(p.numel() for p in model.parameters()) / 1e6:.3f} M parameters, input {IMG_W}x{IMG_H}, output {model.grid[0]}x{model.grid[1]}x{model.na} rows")
     loss_fn = YoloLoss(model.anchors, len(classes), args.stride)
     # AdamW (decoupled decay 0.01, its usual value), none on BN and biases (YOLOv5's parameter
     # groups): a short from-scratch schedule converges much faster with Adam than with SGD.
@@ -651,7 +680,8 @@ def main():
     log(f"trained {it} iterations ({epoch} epochs, batch {args.batch}) in {(time.time() - t_start) / 60:.1f} min "
         f"(reproduce this schedule with --iters {it})")
     final = ema.ema
-    torch.save(dict(model=final.state_dict(), anchors=anchors.tolist(), classes=classes, iters=it, stride=args.stride, args=vars(args)),
+    torch.save(dict(model=final.state_dict(), anchors=anchors.tolist(), classes=classes, iters=it, stride=args.stride, input=(IMG_W, IMG_H),
+                    args=vars(args)),
                os.path.join(args.work, "smoke.pt" if args.smoke else "last.pt"))
     if args.export:
         log(f"exported {args.export}: {export_onnx(final, args.export) / 1e6:.2f} MB")

@@ -27,11 +27,14 @@ class YoloDetector : public gf::Node {
     c.param<std::string>("weights", "", "darknet .weights (with a .cfg model)").file();
     c.param<std::string>("names", "", "class names, one per line, in the network's class order; empty: classes by number")
         .file();
-    c.param<std::int64_t>("input_width", 0, "network input width, px; 0: the cfg's [net] width, or 320").range(0, 4096);
-    c.param<std::int64_t>("input_height", 0, "network input height, px; 0: the cfg's [net] height, or 320").range(0, 4096);
+    c.param<std::int64_t>("input_width", 0, "network input width, px; 0: the cfg's [net] width, the ONNX file's input, or 320").range(0, 4096);
+    c.param<std::int64_t>("input_height", 0, "network input height, px; 0: the cfg's [net] height, the ONNX file's input, or 320").range(0, 4096);
     c.param<bool>("letterbox", true, "keep the image's aspect ratio and pad with grey (as the network was trained); false: stretch");
     c.param<double>("confidence", 0.25, "lowest score kept (darknet's default threshold)").range(0, 1);
     c.param<double>("nms_iou", 0.45, "non-maximum suppression: boxes of one class overlapping more than this are one").range(0, 1);
+    c.param<std::string>("flips", "none", "test-time flips merged with the plain pass: none, lr (left-right: 2 passes), lrud (4 passes)")
+        .one_of({"none", "lr", "lrud"});
+    c.param<bool>("box_vote", false, "each kept box the score-weighted mean of the boxes NMS merged into it (YOLOv5's merge)");
     c.param<std::string>("head", "auto", "output layout").one_of({"auto", "darknet", "yolov5", "yolov8"});
     c.param<std::string>("backend", "opencv", "cv::dnn backend").one_of({"opencv", "cuda"});
     c.param<std::string>("target", "cpu", "cv::dnn target").one_of({"cpu", "opencl", "cuda"});
@@ -48,6 +51,8 @@ class YoloDetector : public gf::Node {
     o.letterbox = p.get<bool>("letterbox");
     o.confidence = p.get<double>("confidence");
     o.nms_iou = p.get<double>("nms_iou");
+    o.flips = p.get<std::string>("flips");
+    o.box_vote = p.get<bool>("box_vote");
     o.head = gf::yolo::head_from_string(p.get<std::string>("head"));
     o.backend = p.get<std::string>("backend");
     o.target = p.get<std::string>("target");

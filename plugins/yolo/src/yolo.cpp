@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <cstdint>
 #include <fstream>
+#include <iterator>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -54,6 +56,59 @@ bool ends_with(const std::string& s, const std::string& e) {
   return s.size() >= e.size() && std::equal(e.rbegin(), e.rend(), s.rbegin(), [](char a, char b) { return std::tolower(a) == b; });
 }
 
+// A protobuf message's fields, as much of the wire format as reading an ONNX file's input needs
+// (https://protobuf.dev/programming-guides/encoding/): varints and length-delimited fields are
+// read, fixed 32/64-bit ones skipped.
+struct ProtoField {
+  std::uint64_t number = 0, varint = 0;
+  int wire = 0;
+  const char* data = nullptr;  // length-delimited: the payload
+  std::size_t size = 0;
+};
+
+bool read_varint(const char*& p, const char* end, std::uint64_t& v) {
+  v = 0;
+  for (int shift = 0; p < end && shift < 64; shift += 7) {
+    const auto byte = static_cast<unsigned char>(*p++);
+    v |= std::uint64_t(byte & 0x7f) << shift;
+    if (!(byte & 0x80)) return true;
+  }
+  return false;
+}
+
+// The fields of one message; false on a malformed one.
+bool proto_fields(const char* p, const char* end, std::vector<ProtoField>& out) {
+  while (p < end) {
+    std::uint64_t tag = 0;
+    if (!read_varint(p, end, tag)) return false;
+    ProtoField f;
+    f.number = tag >> 3;
+    f.wire = static_cast<int>(tag & 7);
+    if (f.wire == 0) {
+      if (!read_varint(p, end, f.varint)) return false;
+    } else if (f.wire == 2) {
+      std::uint64_t n = 0;
+      if (!read_varint(p, end, n) || n > std::uint64_t(end - p)) return false;
+      f.data = p, f.size = static_cast<std::size_t>(n);
+      p += n;
+    } else if (f.wire == 1 || f.wire == 5) {
+      const std::ptrdiff_t n = f.wire == 1 ? 8 : 4;
+      if (end - p < n) return false;
+      p += n;
+    } else {
+      return false;  // groups (3, 4) are not in ONNX's schema
+    }
+    out.push_back(f);
+  }
+  return true;
+}
+
+std::vector<ProtoField> fields_of(const ProtoField& f) {
+  std::vector<ProtoField> out;
+  if (f.wire != 2 || !proto_fields(f.data, f.data + f.size, out)) out.clear();
+  return out;
+}
+
 // Rows of candidates: [N, K] whatever layout the output came in.
 cv::Mat rows_of(const cv::Mat& out) {
   if (out.dims == 2) return out;
@@ -71,18 +126,68 @@ Head head_from_string(const std::string& s) {
   throw std::invalid_argument("head '" + s + "' is not auto, darknet, yolov5 or yolov8");
 }
 
+cv::Size onnx_input_size(const std::string& path) {
+  // onnx.proto: ModelProto.graph = 7; GraphProto.input = 11 (ValueInfoProto), .initializer = 5
+  // (TensorProto, name = 8: older exports list weights among the inputs too); ValueInfoProto.name = 1,
+  // .type = 2; TypeProto.tensor_type = 1; TypeProto.Tensor.shape = 2; TensorShapeProto.dim = 1;
+  // Dimension.dim_value = 1.
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<ProtoField> model;
+  if (bytes.empty() || !proto_fields(bytes.data(), bytes.data() + bytes.size(), model)) return {};
+  auto first = [](const std::vector<ProtoField>& fs, std::uint64_t number) -> const ProtoField* {
+    for (const auto& f : fs)
+      if (f.number == number && f.wire == 2) return &f;
+    return nullptr;
+  };
+  const ProtoField* graph = first(model, 7);
+  if (!graph) return {};
+  const auto g = fields_of(*graph);
+  std::vector<std::string> weights;
+  for (const auto& f : g)
+    if (f.number == 5)
+      if (const ProtoField* name = first(fields_of(f), 8)) weights.emplace_back(name->data, name->size);
+  for (const auto& f : g) {
+    if (f.number != 11) continue;
+    const auto value = fields_of(f);
+    const ProtoField* name = first(value, 1);
+    if (name && std::find(weights.begin(), weights.end(), std::string(name->data, name->size)) != weights.end()) continue;
+    const ProtoField* type = first(value, 2);
+    const ProtoField* tensor = type ? first(fields_of(*type), 1) : nullptr;
+    const ProtoField* shape = tensor ? first(fields_of(*tensor), 2) : nullptr;
+    if (!shape) return {};
+    std::vector<std::int64_t> dims;
+    for (const auto& d : fields_of(*shape)) {
+      if (d.number != 1) continue;
+      std::int64_t v = 0;  // a symbolic dimension (dim_param) stays 0
+      for (const auto& x : fields_of(d))
+        if (x.number == 1 && x.wire == 0) v = static_cast<std::int64_t>(x.varint);
+      dims.push_back(v);
+    }
+    if (dims.size() != 4 || dims[2] <= 0 || dims[3] <= 0 || dims[2] > 16384 || dims[3] > 16384) return {};
+    return {static_cast<int>(dims[3]), static_cast<int>(dims[2])};
+  }
+  return {};
+}
+
 Letterbox letterbox_for(cv::Size image, cv::Size input, bool keep_aspect) {
   Letterbox lb;
   lb.sx = double(input.width) / image.width;
   lb.sy = double(input.height) / image.height;
   if (keep_aspect) {
     lb.sx = lb.sy = std::min(lb.sx, lb.sy);
-    lb.pad = {(input.width - image.width * lb.sx) / 2, (input.height - image.height * lb.sy) / 2};
+    // As the training recipe's letterbox (tools/yolo/letterbox.cpp): the scaled size rounded, the
+    // padding split by integer division (an odd pixel goes right / bottom).
+    const int nw = static_cast<int>(std::lround(image.width * lb.sx)), nh = static_cast<int>(std::lround(image.height * lb.sy));
+    lb.pad = {double((input.width - nw) / 2), double((input.height - nh) / 2)};
   }
   return lb;
 }
 
-cv::Mat make_blob(const cv::Mat& image, cv::Size input, const Letterbox& lb) {
+namespace {
+
+// The image resized into the input canvas, padded with grey 114 (as YOLOv5), BGR.
+cv::Mat letterboxed(const cv::Mat& image, cv::Size input, const Letterbox& lb) {
   cv::Mat bgr;
   if (image.channels() == 1) cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
   else if (image.channels() == 4) cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
@@ -91,11 +196,22 @@ cv::Mat make_blob(const cv::Mat& image, cv::Size input, const Letterbox& lb) {
   const cv::Size scaled(static_cast<int>(std::lround(image.cols * lb.sx)), static_cast<int>(std::lround(image.rows * lb.sy)));
   const cv::Rect roi(static_cast<int>(std::lround(lb.pad.x)), static_cast<int>(std::lround(lb.pad.y)),
                      std::min(scaled.width, input.width), std::min(scaled.height, input.height));
+  // INTER_AREA when shrinking, as the training recipe's letterbox: at 640 -> 384 (x 0.6)
+  // INTER_LINEAR would sample instead of average, and the net would see other pixels than it was
+  // trained on (at an exact 2:1 the two are the same).
   cv::Mat resized;
-  cv::resize(bgr, resized, scaled, 0, 0, cv::INTER_LINEAR);
+  cv::resize(bgr, resized, scaled, 0, 0, std::min(lb.sx, lb.sy) < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
   resized(cv::Rect(0, 0, roi.width, roi.height)).copyTo(canvas(roi));
-  return cv::dnn::blobFromImage(canvas, 1.0 / 255, input, cv::Scalar(), /*swapRB=*/true, /*crop=*/false);
+  return canvas;
 }
+
+cv::Mat blob_of(const cv::Mat& canvas) {
+  return cv::dnn::blobFromImage(canvas, 1.0 / 255, canvas.size(), cv::Scalar(), /*swapRB=*/true, /*crop=*/false);
+}
+
+}  // namespace
+
+cv::Mat make_blob(const cv::Mat& image, cv::Size input, const Letterbox& lb) { return blob_of(letterboxed(image, input, lb)); }
 
 std::vector<Candidate> decode(const std::vector<cv::Mat>& outputs, Head head, int classes, cv::Size input, double confidence) {
   std::vector<Candidate> out;
@@ -141,7 +257,7 @@ std::vector<Candidate> decode(const std::vector<cv::Mat>& outputs, Head head, in
   return out;
 }
 
-std::vector<Candidate> nms_per_class(const std::vector<Candidate>& candidates, double iou) {
+std::vector<Candidate> nms_per_class(const std::vector<Candidate>& candidates, double iou, bool vote) {
   std::vector<Candidate> kept;
   std::vector<int> classes;
   for (const auto& c : candidates)
@@ -150,18 +266,37 @@ std::vector<Candidate> nms_per_class(const std::vector<Candidate>& candidates, d
   for (int cls : classes) {
     std::vector<cv::Rect2d> boxes;
     std::vector<float> scores;
-    std::vector<const Candidate*> of;
     for (const auto& c : candidates)
-      if (c.cls == cls) boxes.push_back(c.box), scores.push_back(c.score), of.push_back(&c);
+      if (c.cls == cls) boxes.push_back(c.box), scores.push_back(c.score);
     std::vector<int> keep;
     cv::dnn::NMSBoxes(boxes, scores, 0.0f, static_cast<float>(iou), keep);
-    for (int k : keep) kept.push_back(*of[static_cast<std::size_t>(k)]);
+    for (int k : keep) {
+      Candidate c{cls, scores[static_cast<std::size_t>(k)], boxes[static_cast<std::size_t>(k)]};
+      if (vote) {
+        double w = 0, x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+        for (std::size_t i = 0; i < boxes.size(); ++i) {
+          const cv::Rect2d& b = boxes[i];
+          const double inter = (b & c.box).area(), uni = b.area() + c.box.area() - inter;
+          if (uni <= 0 || inter / uni <= iou) continue;
+          w += scores[i], x0 += scores[i] * b.x, y0 += scores[i] * b.y, x1 += scores[i] * b.br().x, y1 += scores[i] * b.br().y;
+        }
+        if (w > 0) c.box = cv::Rect2d(cv::Point2d(x0 / w, y0 / w), cv::Point2d(x1 / w, y1 / w));
+      }
+      kept.push_back(c);
+    }
   }
   std::stable_sort(kept.begin(), kept.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   return kept;
 }
 
-Detector::Detector(const DetectorOptions& options) : o_(options) {
+std::vector<int> flip_codes(const std::string& flips) {
+  if (flips == "none") return {-2};
+  if (flips == "lr") return {-2, 1};
+  if (flips == "lrud") return {-2, 1, 0, -1};
+  throw std::invalid_argument("flips '" + flips + "' is not none, lr or lrud");
+}
+
+Detector::Detector(const DetectorOptions& options) : o_(options), flips_(flip_codes(options.flips)) {
   require_file(o_.model, "model");
   const bool darknet = ends_with(o_.model, ".cfg");
   if (darknet) require_file(o_.weights, "weights");
@@ -174,7 +309,7 @@ Detector::Detector(const DetectorOptions& options) : o_(options) {
   }
   if (net_.empty()) throw std::runtime_error("'" + o_.model + "' is not a network OpenCV can read");
   input_ = o_.input;
-  if (input_.area() <= 0 && darknet) input_ = cfg_input(o_.model);
+  if (input_.area() <= 0) input_ = darknet ? cfg_input(o_.model) : onnx_input_size(o_.model);
   if (input_.area() <= 0) input_ = {320, 320};
   head_ = o_.head == Head::Auto && darknet ? Head::Darknet : o_.head;
   const std::string b = o_.backend, t = o_.target;
@@ -182,7 +317,13 @@ Detector::Detector(const DetectorOptions& options) : o_(options) {
   net_.setPreferableTarget(t == "cuda" ? cv::dnn::DNN_TARGET_CUDA : t == "opencl" ? cv::dnn::DNN_TARGET_OPENCL : cv::dnn::DNN_TARGET_CPU);
   out_names_ = net_.getUnconnectedOutLayersNames();
   // One run on a blank image: the outputs' shape gives the class count, checked against the names.
-  const auto outs = forward(make_blob(cv::Mat(input_, CV_8UC3, cv::Scalar::all(114)), input_, Letterbox{}));
+  std::vector<cv::Mat> outs;
+  try {
+    outs = forward(make_blob(cv::Mat(input_, CV_8UC3, cv::Scalar::all(114)), input_, Letterbox{}));
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("'" + o_.model + "' does not run on a " + std::to_string(input_.width) + "x" +
+                             std::to_string(input_.height) + " input (input_width / input_height: the size it was trained at?): " + e.err);
+  }
   if (outs.empty()) throw std::runtime_error("'" + o_.model + "' gives no output");
   const cv::Mat& o = outs.front();
   if (head_ == Head::Auto)  // YOLOv5 [1, N, 5 + C] or YOLOv8 [1, 4 + C, N]: N, the cells, is the larger
@@ -213,7 +354,20 @@ Detections Detector::detect(const cv::Mat& image) {
   d.image_size = image.size();
   if (image.empty()) return d;
   const Letterbox lb = letterbox_for(image.size(), input_, o_.letterbox);
-  const auto candidates = nms_per_class(decode(forward(make_blob(image, input_, lb)), head_, classes_, input_, o_.confidence), o_.nms_iou);
+  const cv::Mat canvas = letterboxed(image, input_, lb);
+  std::vector<Candidate> all;
+  for (int code : flips_) {
+    cv::Mat seen;
+    if (code == -2) seen = canvas;
+    else cv::flip(canvas, seen, code);
+    auto found = decode(forward(blob_of(seen)), head_, classes_, input_, o_.confidence);
+    for (auto& c : found) {  // back into the unflipped input
+      if (code == 1 || code == -1) c.box.x = input_.width - c.box.x - c.box.width;
+      if (code == 0 || code == -1) c.box.y = input_.height - c.box.y - c.box.height;
+    }
+    all.insert(all.end(), found.begin(), found.end());
+  }
+  const auto candidates = nms_per_class(all, o_.nms_iou, o_.box_vote);
   const cv::Rect2d frame(0, 0, image.cols, image.rows);
   for (const auto& c : candidates) {
     // Back from the letterboxed input to the image, clipped to it.

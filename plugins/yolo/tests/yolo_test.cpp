@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -32,8 +35,9 @@ fs::path temp_dir(const std::string& name) {
 // A darknet network with a known output: a 32x32 input averaged to one cell (maxpool 32), one
 // 1x1 convolution with zero weights, so the output is its biases, and a [yolo] layer with one
 // anchor of 16 x 8 px. Biases: x, y, w, h 0 (the cell's centre, the anchor's size), objectness
-// +10, class 0 +10, class 1 -10: one object of class 0, 16 x 8 px, at the input's centre.
-void write_darknet(const fs::path& dir) {
+// +10, class 0 +10, class 1 -10: one object of class 0, 16 x 8 px, at the input's centre, or
+// moved by `bias_xy` (sigmoid(b) of the cell: ln 3 puts it at 3/4 of the input).
+void write_darknet(const fs::path& dir, float bias_xy = 0) {
   std::ofstream(dir / "tiny.cfg") << "[net]\nwidth=32\nheight=32\nchannels=3\n\n"
                                      "[maxpool]\nsize=32\nstride=32\n\n"
                                      "[convolutional]\nfilters=7\nsize=1\nstride=1\npad=0\nactivation=linear\n\n"
@@ -43,7 +47,7 @@ void write_darknet(const fs::path& dir) {
   const std::uint64_t seen = 0;
   w.write(reinterpret_cast<const char*>(version), sizeof version);
   w.write(reinterpret_cast<const char*>(&seen), sizeof seen);
-  const float biases[7] = {0, 0, 0, 0, 10, 10, -10};
+  const float biases[7] = {bias_xy, bias_xy, 0, 0, 10, 10, -10};
   w.write(reinterpret_cast<const char*>(biases), sizeof biases);
   const std::vector<float> weights(7 * 3, 0.0f);  // filters x channels x 1 x 1
   w.write(reinterpret_cast<const char*>(weights.data()), std::streamsize(weights.size() * sizeof(float)));
@@ -67,6 +71,25 @@ TEST(Yolo, LetterboxKeepsTheAspectAndCentres) {
   EXPECT_NEAR(blob.ptr<float>(0, 0)[10 * 320 + 100], 114 / 255.0, 1e-6);
   EXPECT_NEAR(blob.ptr<float>(0, 0)[160 * 320 + 100], 1.0, 1e-6);
   EXPECT_NEAR(blob.ptr<float>(0, 2)[160 * 320 + 100], 0.0, 1e-6);
+  // The training recipe's rule (tools/yolo/letterbox.cpp) at the shipped 384 x 288: the camera's
+  // 640 x 480 shrunk by 0.6 with INTER_AREA, no padding; and an odd padding's pixel goes right.
+  cv::Mat noise(480, 640, CV_8UC3);
+  cv::randu(noise, 0, 255);
+  const auto lb6 = gy::letterbox_for(noise.size(), {384, 288}, true);
+  EXPECT_DOUBLE_EQ(lb6.sx, 0.6);
+  EXPECT_DOUBLE_EQ(lb6.pad.x, 0);
+  EXPECT_DOUBLE_EQ(lb6.pad.y, 0);
+  cv::Mat area, rgb;
+  cv::resize(noise, area, {384, 288}, 0, 0, cv::INTER_AREA);
+  cv::cvtColor(area, rgb, cv::COLOR_BGR2RGB);
+  cv::Mat b6 = gy::make_blob(noise, {384, 288}, lb6);
+  for (int c = 0; c < 3; ++c) {
+    cv::Mat plane(288, 384, CV_32F, b6.ptr<float>(0, c)), want;
+    cv::extractChannel(rgb, want, c);
+    want.convertTo(want, CV_32F, 1 / 255.0);
+    EXPECT_LT(cv::norm(plane, want, cv::NORM_INF), 1e-6) << "channel " << c;
+  }
+  EXPECT_DOUBLE_EQ(gy::letterbox_for({640, 482}, {320, 320}, true).pad.y, 39);  // 241 rows: 79 px of padding, 39 above
 }
 
 TEST(Yolo, DecodesTheThreeHeads) {
@@ -144,6 +167,50 @@ TEST(Yolo, ADarknetNetworkReadByOpenCvFindsWhatItsWeightsSay) {
   fs::remove_all(d);
 }
 
+// Box voting: the kept box becomes the score-weighted mean of the boxes merged into it.
+TEST(Yolo, BoxVotingAveragesTheMergedBoxes) {
+  const std::vector<gy::Candidate> c{{0, 0.9f, {0, 0, 10, 10}}, {0, 0.3f, {2, 0, 10, 10}}, {0, 0.5f, {40, 0, 10, 10}}};
+  const auto plain = gy::nms_per_class(c, 0.45);
+  ASSERT_EQ(plain.size(), 2u);
+  EXPECT_DOUBLE_EQ(plain[0].box.x, 0);
+  const auto voted = gy::nms_per_class(c, 0.45, true);
+  ASSERT_EQ(voted.size(), 2u);
+  EXPECT_NEAR(voted[0].box.x, (0.9 * 0 + 0.3 * 2) / 1.2, 1e-6);
+  EXPECT_NEAR(voted[0].box.width, 10, 1e-6);
+  EXPECT_FLOAT_EQ(voted[0].score, 0.9f);
+  EXPECT_DOUBLE_EQ(voted[1].box.x, 40);  // alone: as it was
+}
+
+// Test-time flips: a network whose output ignores its input puts the box at 3/4 of the input in
+// every pass, so each flipped pass, mirrored back, adds the box mirrored: 2 boxes with "lr", 4 with
+// "lrud", where the plain pass finds 1.
+TEST(Yolo, FlippedPassesAreMirroredBack) {
+  const fs::path d = temp_dir("flips");
+  write_darknet(d, std::log(3.0f));
+  gy::DetectorOptions o;
+  o.model = (d / "tiny.cfg").string();
+  o.weights = (d / "tiny.weights").string();
+  o.letterbox = false;
+  const cv::Mat image(64, 64, CV_8UC3, cv::Scalar::all(100));
+  auto centres = [&](const std::string& flips) {
+    o.flips = flips;
+    std::vector<std::pair<int, int>> out;
+    for (const auto& x : gy::Detector(o).detect(image).items) {
+      EXPECT_NEAR(x.box.width, 32, 1e-3);
+      EXPECT_NEAR(x.box.height, 16, 1e-3);
+      out.emplace_back(static_cast<int>(std::lround(x.box.x + x.box.width / 2)), static_cast<int>(std::lround(x.box.y + x.box.height / 2)));
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  using C = std::vector<std::pair<int, int>>;
+  EXPECT_EQ(centres("none"), (C{{48, 48}}));
+  EXPECT_EQ(centres("lr"), (C{{16, 48}, {48, 48}}));
+  EXPECT_EQ(centres("lrud"), (C{{16, 16}, {16, 48}, {48, 16}, {48, 48}}));
+  EXPECT_THROW(centres("sideways"), std::invalid_argument);
+  fs::remove_all(d);
+}
+
 TEST(Yolo, BadFilesAreClearErrors) {
   const fs::path d = temp_dir("bad");
   write_darknet(d);
@@ -179,6 +246,34 @@ TEST(Yolo, BadFilesAreClearErrors) {
   o.names.clear();
   o.weights.clear();
   EXPECT_THROW(gy::Detector{o}, std::runtime_error);  // a cfg without weights
+  fs::remove_all(d);
+}
+
+// The input size is read from an ONNX file's own graph (the shipped model, written by PyTorch's
+// exporter); a file that is no ONNX model, or is cut short, gives none; a size the network does not
+// run at is a clear error.
+TEST(Yolo, TheOnnxInputSizeComesFromTheFile) {
+  const fs::path model = fs::path(YOLO_MODELS_DIR) / "binpick_yolo.onnx";
+  if (!fs::exists(model)) GTEST_SKIP() << model << " is not shipped in this tree";
+  EXPECT_EQ(gy::onnx_input_size(model.string()), cv::Size(384, 288));
+  gy::DetectorOptions o;
+  o.model = model.string();
+  EXPECT_EQ(gy::Detector(o).input(), cv::Size(384, 288));
+  const fs::path d = temp_dir("onnx_input");
+  std::ifstream in(model, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(d / "cut.onnx", std::ios::binary) << bytes.substr(0, bytes.size() / 3);
+  std::ofstream(d / "text.onnx") << "this is not a network";
+  EXPECT_EQ(gy::onnx_input_size((d / "cut.onnx").string()), cv::Size());
+  EXPECT_EQ(gy::onnx_input_size((d / "text.onnx").string()), cv::Size());
+  EXPECT_EQ(gy::onnx_input_size((d / "missing.onnx").string()), cv::Size());
+  o.input = {320, 320};
+  try {
+    gy::Detector x(o);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("does not run on a 320x320 input"), std::string::npos) << e.what();
+  }
   fs::remove_all(d);
 }
 

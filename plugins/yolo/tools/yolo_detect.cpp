@@ -31,6 +31,9 @@ int main(int argc, char** argv) {
   app.add_option("--nms", o.nms_iou, "NMS IoU")->capture_default_str()->check(CLI::Range(0.0, 1.0));
   app.add_option("--head", head, "Output layout")->capture_default_str()->check(CLI::IsMember({"auto", "darknet", "yolov5", "yolov8"}));
   bool stretch = false;
+  app.add_option("--flips", o.flips, "Test-time flips merged with the plain pass: none, lr, lrud")
+      ->capture_default_str()->check(CLI::IsMember({"none", "lr", "lrud"}));
+  app.add_flag("--box-vote", o.box_vote, "Each kept box the score-weighted mean of the boxes NMS merged into it");
   app.add_flag("--stretch", stretch, "Stretch the image to the input instead of letterboxing it");
   CLI11_PARSE(app, argc, argv);
   try {
