@@ -3,8 +3,12 @@
 # then top grasps where the picking point's ray meets the bin floor (one shot: a predefined height).
 description: binpick_ur10e perception - YOLO, orientation, head/tail, grasps
 nodes:
+  # The 384x288 model (its input read from the file) with test-time flips: the frame, mirrored
+  # left-right, up-down and both, in one NMS (4 passes, ~47 ms a frame against ~13): screws'
+  # recall at IoU 0.7 0.954 -> 0.966 on the realistic held-out frames (docs/setups/binpick_ur10e.md).
   detector:  {type: yolo_detector, params: {model: ../../plugins/yolo/models/binpick_yolo.onnx,
-                                            names: ../../plugins/yolo/models/binpick.names, confidence: 0.4}}
+                                            names: ../../plugins/yolo/models/binpick.names, confidence: 0.4,
+                                            flips: lrud}}
   # Eq. 4.2 per class (screw 68 mm, lighter 87 mm, marker 130 mm long); boxes grown by 4 px, as
   # the detector's boxes are about as tight as the parts and cut their long edges. Edges from the
   # colour: the red lighter has the blue bin's grey (83 against 84). Lines of half the length, not

@@ -194,6 +194,8 @@ class PlainChain {
     o.letterbox = d.get<bool>("letterbox");
     o.confidence = d.get<double>("confidence");
     o.nms_iou = d.get<double>("nms_iou");
+    o.flips = d.get<std::string>("flips");
+    o.box_vote = d.get<bool>("box_vote");
     o.head = gf::yolo::head_from_string(d.get<std::string>("head"));
     o.backend = d.get<std::string>("backend");
     o.target = d.get<std::string>("target");
