@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -135,26 +136,27 @@ cv::Size onnx_input_size(const std::string& path) {
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::vector<ProtoField> model;
   if (bytes.empty() || !proto_fields(bytes.data(), bytes.data() + bytes.size(), model)) return {};
-  auto first = [](const std::vector<ProtoField>& fs, std::uint64_t number) -> const ProtoField* {
+  // A copy of the first length-delimited field `number` (its payload points into `bytes`).
+  auto first = [](const std::vector<ProtoField>& fs, std::uint64_t number) -> std::optional<ProtoField> {
     for (const auto& f : fs)
-      if (f.number == number && f.wire == 2) return &f;
-    return nullptr;
+      if (f.number == number && f.wire == 2) return f;
+    return std::nullopt;
   };
-  const ProtoField* graph = first(model, 7);
+  const auto graph = first(model, 7);
   if (!graph) return {};
   const auto g = fields_of(*graph);
   std::vector<std::string> weights;
   for (const auto& f : g)
     if (f.number == 5)
-      if (const ProtoField* name = first(fields_of(f), 8)) weights.emplace_back(name->data, name->size);
+      if (const auto name = first(fields_of(f), 8)) weights.emplace_back(name->data, name->size);
   for (const auto& f : g) {
     if (f.number != 11) continue;
     const auto value = fields_of(f);
-    const ProtoField* name = first(value, 1);
+    const auto name = first(value, 1);
     if (name && std::find(weights.begin(), weights.end(), std::string(name->data, name->size)) != weights.end()) continue;
-    const ProtoField* type = first(value, 2);
-    const ProtoField* tensor = type ? first(fields_of(*type), 1) : nullptr;
-    const ProtoField* shape = tensor ? first(fields_of(*tensor), 2) : nullptr;
+    const auto type = first(value, 2);
+    const auto tensor = type ? first(fields_of(*type), 1) : std::nullopt;
+    const auto shape = tensor ? first(fields_of(*tensor), 2) : std::nullopt;
     if (!shape) return {};
     std::vector<std::int64_t> dims;
     for (const auto& d : fields_of(*shape)) {
