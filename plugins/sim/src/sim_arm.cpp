@@ -203,6 +203,10 @@ void SimArm::send_guarded_trajectory(const JointTrajectory& traj, const arms::Co
   world_->with_data([&](mjModel*, mjData*) { stop_ = contact; });
 }
 
+// Visits every contact between the arm's tree and anything else with its normal force and the
+// force on the arm's side in the world frame: per contact the force on geom2 is the contact-frame
+// force (normal first: repulsive, along the normal from geom1 to geom2) turned into the world;
+// geom1 gets its opposite.
 template <class F>
 void SimArm::arm_contacts(const mjModel* m, const mjData* d, F&& visit) const {
   for (int i = 0; i < d->ncon; ++i) {
@@ -211,27 +215,18 @@ void SimArm::arm_contacts(const mjModel* m, const mjData* d, F&& visit) const {
     if (a1 == a2) continue;  // the arm's own parts, or two others
     mjtNum f[6];
     mj_contactForce(m, d, i, f);
-    visit(c, std::abs(f[0]));  // the normal force (the contact frame's first axis)
+    Eigen::Vector3d on2 = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) on2 += f[k] * Eigen::Vector3d(c.frame[3 * k], c.frame[3 * k + 1], c.frame[3 * k + 2]);
+    visit(c, std::abs(f[0]), a2 ? on2 : Eigen::Vector3d(-on2));
   }
 }
 
 double SimArm::contact_force(const mjModel* m, const mjData* d) const {
   // The net force of the contacts on the arm, as a wrist force sensor reads it (UR's TCP force
   // is one): a held part's grip, the jaws pressing on it from both sides, cancels out and leaves
-  // its weight; what the part or a jaw meets outside does not. Per contact the force on geom2 is
-  // the contact-frame force (normal first: repulsive, along the normal from geom1 to geom2) turned
-  // into the world; geom1 gets its opposite.
+  // its weight; what the part or a jaw meets outside does not.
   Eigen::Vector3d net = Eigen::Vector3d::Zero();
-  for (int i = 0; i < d->ncon; ++i) {
-    const mjContact& c = d->contact[i];
-    const bool a1 = m->body_rootid[m->geom_bodyid[c.geom1]] == arm_root_, a2 = m->body_rootid[m->geom_bodyid[c.geom2]] == arm_root_;
-    if (a1 == a2) continue;
-    mjtNum f[6];
-    mj_contactForce(m, d, i, f);
-    Eigen::Vector3d on2 = Eigen::Vector3d::Zero();
-    for (int k = 0; k < 3; ++k) on2 += f[k] * Eigen::Vector3d(c.frame[3 * k], c.frame[3 * k + 1], c.frame[3 * k + 2]);
-    net += a2 ? on2 : Eigen::Vector3d(-on2);
-  }
+  arm_contacts(m, d, [&](const mjContact&, double, const Eigen::Vector3d& on_arm) { net += on_arm; });
   return net.norm();
 }
 
@@ -296,7 +291,7 @@ bool SimArm::do_wait_motion(double timeout_s, const arms::Interrupt& interrupt) 
         const char* b = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[geom]);
         return std::string(g ? g : b ? b : "?");
       };
-      arm_contacts(m, d, [&](const mjContact& c, double f) {
+      arm_contacts(m, d, [&](const mjContact& c, double f, const Eigen::Vector3d&) {
         if (touching.size() >= 300) return;
         char force[32];
         std::snprintf(force, sizeof force, " (%.0f N)", f);

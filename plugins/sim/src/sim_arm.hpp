@@ -101,7 +101,8 @@ class SimArm : public arms::ArmBackend {
   void control(mjData* d, double t);
   bool motion_done(const mjData* d) const;
   double contact_force(const mjModel* m, const mjData* d) const;
-  // Calls visit(contact, normal force N) for each contact between the arm's tree and anything else.
+  // Calls visit(contact, normal force N, force on the arm N in the world) for each contact between
+  // the arm's tree and anything else.
   template <class F>
   void arm_contacts(const mjModel* m, const mjData* d, F&& visit) const;
 
